@@ -1,0 +1,1 @@
+//! stewart-multibody
