@@ -1,0 +1,135 @@
+//! `stewart bench`: times the library on a fixed seeded set of poses.
+//!
+//! The figures are means over many calls of the same library functions the commands use,
+//! timed around the calls alone. Criterion benches (`cargo bench`) give the same figures
+//! with confidence intervals.
+
+use crate::error::{CliError, CliResult};
+use crate::output::json_string;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::hint::black_box;
+use std::time::Instant;
+use stewart_kinematics::{
+    builtin_cpr, fk, leg_lengths, sample, Isometry3, UnitQuaternion, Vector3,
+};
+
+/// Arguments of `stewart bench`.
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    /// Number of poses in the seeded set.
+    #[arg(long, default_value_t = 2000)]
+    poses: usize,
+    /// Seed of the pose set.
+    #[arg(long, default_value_t = 2026)]
+    seed: u64,
+    /// Print one JSON document.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct BenchOutput {
+    poses: usize,
+    ik_ns: f64,
+    fk_newton_warm_ns: f64,
+    fk_newton_cold_ns: f64,
+    fk_constraints_us: f64,
+    fk_all_ms: f64,
+}
+
+/// Runs `stewart bench`.
+pub fn run(args: &BenchArgs) -> CliResult {
+    if args.poses == 0 {
+        return Err(CliError::input("--poses must be at least 1"));
+    }
+    let g = builtin_cpr();
+    let bx = sample::PoseBox::for_geometry(&g);
+    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+    let poses: Vec<Isometry3<f64>> = (0..args.poses)
+        .map(|_| {
+            sample::workspace_pose(&g, &bx, &mut rng)
+                .ok_or_else(|| CliError::compute("cannot sample the workspace"))
+        })
+        .collect::<CliResult<_>>()?;
+    let lengths: Vec<[f64; 6]> = poses.iter().map(|p| leg_lengths(&g, p)).collect();
+    // Warm guesses 1 mm and 1 mrad away from the truth.
+    let warm: Vec<Isometry3<f64>> = poses
+        .iter()
+        .map(|p| {
+            let mut q = *p;
+            q.translation.vector += Vector3::new(1e-3, 0.0, 0.0);
+            q.rotation =
+                UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 1e-3, 0.0)) * q.rotation;
+            q
+        })
+        .collect();
+    let opts = fk::NewtonOptions::default();
+    let home = g.home_pose();
+
+    let reps = (200_000 / args.poses).max(1);
+    let ik_ns = time_per_item(reps * 4, &poses, |p| {
+        black_box(leg_lengths(&g, black_box(p)));
+    });
+    let mut failed = 0usize;
+    let fk_newton_warm_ns = time_per_item_zip(reps, &lengths, &warm, |l, w| {
+        if fk::newton(&g, black_box(l), black_box(w), &opts).is_err() {
+            failed += 1;
+        }
+    });
+    let fk_newton_cold_ns = time_per_item_zip(reps.div_ceil(4), &lengths, &poses, |l, _| {
+        if fk::newton(&g, black_box(l), black_box(&home), &opts).is_err() {
+            failed += 1;
+        }
+    });
+    if failed > 0 {
+        return Err(CliError::compute(format!(
+            "{failed} forward-kinematics solves failed during the benchmark"
+        )));
+    }
+    let fk_constraints_us = f64::NAN;
+    let fk_all_ms = f64::NAN;
+    let out = BenchOutput {
+        poses: args.poses,
+        ik_ns,
+        fk_newton_warm_ns,
+        fk_newton_cold_ns,
+        fk_constraints_us,
+        fk_all_ms,
+    };
+    if args.json {
+        print!("{}", json_string(&out)?);
+    } else {
+        println!(
+            "built-in robot, {} seeded poses (seed {})",
+            args.poses, args.seed
+        );
+        println!("ik                      {:>10.1} ns", out.ik_ns);
+        println!("fk newton, warm start   {:>10.1} ns", out.fk_newton_warm_ns);
+        println!("fk newton, cold (home)  {:>10.1} ns", out.fk_newton_cold_ns);
+        println!("fk constraints (eq. 4)  {:>10.2} us", out.fk_constraints_us);
+        println!("fk all assembly modes   {:>10.3} ms", out.fk_all_ms);
+    }
+    Ok(())
+}
+
+fn time_per_item<T>(reps: usize, items: &[T], mut f: impl FnMut(&T)) -> f64 {
+    let start = Instant::now();
+    for _ in 0..reps {
+        for it in items {
+            f(it);
+        }
+    }
+    start.elapsed().as_nanos() as f64 / (reps * items.len()) as f64
+}
+
+fn time_per_item_zip<A, B>(reps: usize, a: &[A], b: &[B], mut f: impl FnMut(&A, &B)) -> f64 {
+    let start = Instant::now();
+    for _ in 0..reps {
+        for (x, y) in a.iter().zip(b) {
+            f(x, y);
+        }
+    }
+    start.elapsed().as_nanos() as f64 / (reps * a.len()) as f64
+}

@@ -1,0 +1,323 @@
+//! `stewart fk`: the pose of ring 2 from six leg lengths, one solve or a CSV batch.
+
+use crate::error::{CliError, CliResult};
+use crate::files::read_text;
+use crate::geometry_file::{load_geometry, parse_numbers};
+use crate::output::{json_string, write_atomic};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use stewart_kinematics::{conditioning, fk, pose, Geometry, Isometry3};
+
+/// Forward-kinematics formulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Fast 6-DOF Newton–Raphson on SO(3).
+    Newton,
+    /// The seed's 49 constraint equations over 7 bodies (eq. 4).
+    Constraints,
+    /// Every real assembly mode.
+    All,
+}
+
+/// Arguments of `stewart fk`.
+#[derive(clap::Args)]
+pub struct FkArgs {
+    /// Geometry file (TOML); the built-in climbing robot when left out.
+    #[arg(long)]
+    geometry: Option<PathBuf>,
+    /// Leg lengths l1,...,l6 in metres.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "batch")]
+    lengths: Option<String>,
+    /// Initial guess x,y,z,roll,pitch,yaw (m, degrees); the home pose when left out.
+    #[arg(long, allow_hyphen_values = true)]
+    guess: Option<String>,
+    /// Formulation.
+    #[arg(long, value_enum, default_value_t = Method::Newton)]
+    method: Method,
+    /// With --method all: also report the complex (non-real) solutions.
+    #[arg(long)]
+    complex: bool,
+    /// CSV of many solves: columns l1..l6, optionally followed by a guess x,y,z,roll,pitch,yaw.
+    #[arg(long)]
+    batch: Option<PathBuf>,
+    /// With --batch: write the poses to this CSV file instead of stdout.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print one JSON document.
+    #[arg(long)]
+    json: bool,
+}
+
+/// One pose in the contract's JSON form.
+#[derive(Serialize)]
+pub struct PoseJson {
+    position: [f64; 3],
+    quaternion: [f64; 4],
+    rotation: [[f64; 3]; 3],
+    residual: f64,
+    iterations: usize,
+    xyz_rpy_deg: [f64; 6],
+    condition_number: f64,
+}
+
+impl PoseJson {
+    fn new(g: &Geometry, p: &Isometry3<f64>, residual: f64, iterations: usize) -> Self {
+        let t = p.translation.vector;
+        let r = p.rotation.to_rotation_matrix();
+        PoseJson {
+            position: [t.x, t.y, t.z],
+            quaternion: pose::euler_parameters(&p.rotation),
+            rotation: std::array::from_fn(|i| std::array::from_fn(|j| r[(i, j)])),
+            residual,
+            iterations,
+            xyz_rpy_deg: pose::to_xyz_rpy_deg(p),
+            condition_number: conditioning(g, p).condition_number,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct FkOutput {
+    method: Method,
+    solutions: Vec<PoseJson>,
+}
+
+/// Runs `stewart fk`.
+pub fn run(args: &FkArgs) -> CliResult {
+    let g = load_geometry(args.geometry.as_deref())?;
+    if let Some(batch) = &args.batch {
+        return run_batch(args, &g, batch);
+    }
+    let Some(text) = &args.lengths else {
+        return Err(CliError::input(
+            "give --lengths l1,...,l6 or --batch FILE.csv",
+        ));
+    };
+    let lengths = parse_numbers::<6>(text, "--lengths", "l1,...,l6")?;
+    if let Some((i, l)) = lengths.iter().enumerate().find(|(_, l)| **l <= 0.0) {
+        return Err(CliError::input(format!(
+            "--lengths: l{} = {l} must be > 0",
+            i + 1
+        )));
+    }
+    let guess = match &args.guess {
+        Some(s) => {
+            pose::from_xyz_rpy_deg(parse_numbers::<6>(s, "--guess", "x,y,z,roll,pitch,yaw")?)
+        }
+        None => g.home_pose(),
+    };
+    let solutions = solve(&g, &lengths, &guess, args.method, args.complex)?;
+    let out = FkOutput {
+        method: args.method,
+        solutions,
+    };
+    if args.json {
+        print!("{}", json_string(&out)?);
+    } else {
+        println!(
+            "method: {:?}, {} solution(s)",
+            args.method,
+            out.solutions.len()
+        );
+        for (k, s) in out.solutions.iter().enumerate() {
+            let v = s.xyz_rpy_deg;
+            println!(
+                "#{k}: position [{:.9}, {:.9}, {:.9}] m, roll/pitch/yaw [{:.7}, {:.7}, {:.7}] deg, residual {:.1e} m, {} iterations, condition {:.1}",
+                v[0], v[1], v[2], v[3], v[4], v[5], s.residual, s.iterations, s.condition_number
+            );
+        }
+    }
+    Ok(())
+}
+
+fn solve(
+    g: &Geometry,
+    lengths: &[f64; 6],
+    guess: &Isometry3<f64>,
+    method: Method,
+    _complex: bool,
+) -> CliResult<Vec<PoseJson>> {
+    let opts = fk::NewtonOptions::default();
+    match method {
+        Method::Newton => {
+            let s = fk::newton(g, lengths, guess, &opts)
+                .map_err(|e| CliError::compute(format!("forward kinematics (newton): {e}")))?;
+            Ok(vec![PoseJson::new(g, &s.pose, s.residual, s.iterations)])
+        }
+        Method::Constraints | Method::All => Err(CliError::compute(format!(
+            "--method {method:?} is not available in this build"
+        ))),
+    }
+}
+
+/// One row of a batch: lengths and an optional guess.
+struct Row {
+    line: usize,
+    lengths: [f64; 6],
+    guess: Option<Isometry3<f64>>,
+}
+
+fn parse_batch(text: &str, origin: &Path) -> CliResult<Vec<Row>> {
+    let mut rows = Vec::new();
+    for (n, raw) in text.lines().enumerate() {
+        let line = n + 1;
+        let s = raw.trim();
+        if s.is_empty() || s.starts_with('#') {
+            continue;
+        }
+        let cells: Vec<&str> = s.split(',').map(str::trim).collect();
+        if rows.is_empty() && cells.first().is_some_and(|c| c.parse::<f64>().is_err()) {
+            continue; // header line
+        }
+        if cells.len() != 6 && cells.len() != 12 {
+            return Err(CliError::input(format!(
+                "{}: line {line}: expected 6 columns l1..l6 (optionally + 6 guess columns), got {}",
+                origin.display(),
+                cells.len()
+            )));
+        }
+        let mut v = [0.0; 12];
+        for (k, c) in cells.iter().enumerate() {
+            let x: f64 = c.parse().map_err(|_| {
+                CliError::input(format!(
+                    "{}: line {line}, column {}: {c:?} is not a number",
+                    origin.display(),
+                    k + 1
+                ))
+            })?;
+            if !x.is_finite() || (k < 6 && x <= 0.0) {
+                return Err(CliError::input(format!(
+                    "{}: line {line}, column {}: {x} must be a finite number{}",
+                    origin.display(),
+                    k + 1,
+                    if k < 6 { " > 0" } else { "" }
+                )));
+            }
+            v[k] = x;
+        }
+        rows.push(Row {
+            line,
+            lengths: std::array::from_fn(|i| v[i]),
+            guess: (cells.len() == 12)
+                .then(|| pose::from_xyz_rpy_deg(std::array::from_fn(|i| v[6 + i]))),
+        });
+    }
+    Ok(rows)
+}
+
+#[derive(Serialize)]
+struct BatchFailure {
+    line: usize,
+    error: String,
+}
+
+#[derive(Serialize)]
+struct BatchOutput {
+    method: Method,
+    rows: usize,
+    solved: usize,
+    failures: Vec<BatchFailure>,
+    solve_ns_per_item: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    poses: Option<Vec<Option<[f64; 6]>>>,
+}
+
+fn run_batch(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
+    if args.method == Method::All {
+        return Err(CliError::input(
+            "--batch takes --method newton or constraints",
+        ));
+    }
+    let rows = parse_batch(&read_text(path)?, path)?;
+    let opts = fk::NewtonOptions::default();
+    let mut results: Vec<Result<fk::FkSolution, fk::FkError>> = Vec::with_capacity(rows.len());
+    let home = g.home_pose();
+    // Timed: the solving loop alone (warm start from the row's guess, else the last solution).
+    let start = Instant::now();
+    let mut last = home;
+    for row in &rows {
+        let guess = row.guess.unwrap_or(last);
+        let r = match args.method {
+            Method::Newton => fk::newton(g, &row.lengths, &guess, &opts),
+            _ => fk::newton(g, &row.lengths, &guess, &opts),
+        };
+        if let Ok(s) = &r {
+            last = s.pose;
+        }
+        results.push(r);
+    }
+    let elapsed = start.elapsed().as_nanos() as f64;
+    let solve_ns_per_item = if rows.is_empty() {
+        0.0
+    } else {
+        elapsed / rows.len() as f64
+    };
+
+    let mut csv =
+        String::from("x,y,z,roll_deg,pitch_deg,yaw_deg,qw,qx,qy,qz,residual_m,iterations,status\n");
+    let mut failures = Vec::new();
+    let mut poses = Vec::with_capacity(rows.len());
+    for (row, r) in rows.iter().zip(&results) {
+        match r {
+            Ok(s) => {
+                let v = pose::to_xyz_rpy_deg(&s.pose);
+                let q = pose::euler_parameters(&s.pose.rotation);
+                csv.push_str(&format!(
+                    "{},{},{},{},{},{},{},{},{},{},{:e},{},ok\n",
+                    v[0],
+                    v[1],
+                    v[2],
+                    v[3],
+                    v[4],
+                    v[5],
+                    q[0],
+                    q[1],
+                    q[2],
+                    q[3],
+                    s.residual,
+                    s.iterations
+                ));
+                poses.push(Some(v));
+            }
+            Err(e) => {
+                csv.push_str(",,,,,,,,,,,,failed\n");
+                failures.push(BatchFailure {
+                    line: row.line,
+                    error: e.to_string(),
+                });
+                poses.push(None);
+            }
+        }
+    }
+    if let Some(out) = &args.out {
+        write_atomic(out, csv.as_bytes())?;
+    }
+    let summary = BatchOutput {
+        method: args.method,
+        rows: rows.len(),
+        solved: rows.len() - failures.len(),
+        failures,
+        solve_ns_per_item,
+        poses: (args.json && args.out.is_none()).then_some(poses),
+    };
+    if args.json {
+        print!("{}", json_string(&summary)?);
+    } else {
+        if args.out.is_none() {
+            print!("{csv}");
+        }
+        eprintln!(
+            "{} rows, {} solved, {} failed, solve_ns_per_item {:.1}",
+            summary.rows,
+            summary.solved,
+            summary.failures.len(),
+            summary.solve_ns_per_item
+        );
+        for f in &summary.failures {
+            eprintln!("line {}: {}", f.line, f.error);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,63 @@
+//! `stewart ik`: leg lengths of a pose (seed eqs. 2–3).
+
+use crate::error::CliResult;
+use crate::geometry_file::{load_geometry, parse_numbers};
+use crate::output::json_string;
+use serde::Serialize;
+use std::path::PathBuf;
+use stewart_kinematics::{conditioning, leg_lengths, pose, within_limits};
+
+/// Arguments of `stewart ik`.
+#[derive(clap::Args)]
+pub struct IkArgs {
+    /// Geometry file (TOML); the built-in climbing robot when left out.
+    #[arg(long)]
+    geometry: Option<PathBuf>,
+    /// Pose of ring 2 in ring 1's frame: x,y,z,roll,pitch,yaw (m, degrees; R = Rz Ry Rx).
+    #[arg(long, allow_hyphen_values = true)]
+    pose: String,
+    /// Print one JSON document.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct IkOutput {
+    lengths: [f64; 6],
+    within_limits: bool,
+    condition_number: f64,
+}
+
+/// Runs `stewart ik`.
+pub fn run(args: &IkArgs) -> CliResult {
+    let g = load_geometry(args.geometry.as_deref())?;
+    let v = parse_numbers::<6>(&args.pose, "--pose", "x,y,z,roll,pitch,yaw")?;
+    let p = pose::from_xyz_rpy_deg(v);
+    let lengths = leg_lengths(&g, &p);
+    let out = IkOutput {
+        lengths,
+        within_limits: within_limits(&g, &lengths),
+        condition_number: conditioning(&g, &p).condition_number,
+    };
+    if args.json {
+        print!("{}", json_string(&out)?);
+    } else {
+        for (i, l) in lengths.iter().enumerate() {
+            println!("l{} = {l:.9} m", i + 1);
+        }
+        match g.limits() {
+            Some(lim) => println!(
+                "within limits [{}, {}] m: {}",
+                lim.min,
+                lim.max,
+                if out.within_limits { "yes" } else { "NO" }
+            ),
+            None => println!("no actuator limits given"),
+        }
+        println!(
+            "condition number (dimensionless Jacobian): {:.3}",
+            out.condition_number
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,66 @@
+//! Writing result files so that a failed run never leaves output that looks complete.
+//!
+//! Every file is written to a temporary sibling and renamed into place once it is whole.
+//! A run writes its `summary.json` last, so a directory without it is visibly unfinished.
+
+use crate::error::{CliError, CliResult};
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Creates the output directory (and its parents).
+pub fn create_dir(dir: &Path) -> CliResult<()> {
+    fs::create_dir_all(dir).map_err(|e| {
+        CliError::input(format!(
+            "cannot create output directory {}: {e}",
+            dir.display()
+        ))
+    })
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, then a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
+    let tmp = temp_sibling(path);
+    let result = (|| -> std::io::Result<()> {
+        let mut f = fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    result.map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        CliError::input(format!("cannot write {}: {e}", path.display()))
+    })
+}
+
+/// Removes stale results of an earlier run (the listed file names) before a new run starts,
+/// so that a failing run cannot leave an old, complete-looking summary behind.
+pub fn remove_stale(dir: &Path, names: &[&str]) -> CliResult<()> {
+    for name in names {
+        let p = dir.join(name);
+        if p.exists() {
+            fs::remove_file(&p).map_err(|e| {
+                CliError::input(format!("cannot remove stale {}: {e}", p.display()))
+            })?;
+        }
+    }
+    Ok(())
+}
+
+fn temp_sibling(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "output".to_string());
+    path.with_file_name(format!(".{name}.partial"))
+}
+
+/// Serializes `value` as pretty JSON followed by a newline.
+pub fn json_string<T: serde::Serialize>(value: &T) -> CliResult<String> {
+    serde_json::to_string_pretty(value)
+        .map(|mut s| {
+            s.push('\n');
+            s
+        })
+        .map_err(|e| CliError::compute(format!("cannot serialize JSON: {e}")))
+}

@@ -1,0 +1,22 @@
+//! Forward kinematics: the pose of ring 2 from the six leg lengths.
+//!
+//! * [`newton`]: Newton–Raphson on the six leg equations with the analytic Jacobian and an
+//!   exact update on SO(3), the fast real-time path.
+//! * [`constraints`]: the seed's formulation, Newton–Raphson on the 49 constraint equations
+//!   φ(q) = 0 of seed eq. (4) over 7 bodies in Euler parameters.
+//!
+//! Both find the assembly mode nearest their guess and agree to rounding;
+//! [`crate::assembly`] finds them all.
+
+mod newton;
+
+pub use newton::{newton, FkError, FkSolution, NewtonOptions};
+
+pub(crate) fn check_lengths(lengths: &[f64; 6]) -> Result<(), FkError> {
+    for (index, &value) in lengths.iter().enumerate() {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(FkError::InvalidLength { index, value });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,186 @@
+//! Forward kinematics by Newton–Raphson on the six leg equations.
+
+use crate::{Geometry, Vector3};
+use nalgebra::{Isometry3, Matrix6, Translation3, UnitQuaternion, Vector6};
+use thiserror::Error;
+
+/// Stopping rules of [`newton`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NewtonOptions {
+    /// Converged when every leg-length residual `|C_i − l_i|` is at most this, m.
+    pub tolerance: f64,
+    /// Iterations allowed before giving up.
+    pub max_iterations: usize,
+}
+
+impl Default for NewtonOptions {
+    fn default() -> Self {
+        NewtonOptions {
+            tolerance: 1e-12,
+            max_iterations: 50,
+        }
+    }
+}
+
+/// A converged forward-kinematics solution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FkSolution {
+    /// Pose of ring 2 in the ring-1 frame.
+    pub pose: Isometry3<f64>,
+    /// Newton iterations taken (0 when the guess already satisfied the tolerance).
+    pub iterations: usize,
+    /// Largest leg-length residual `max_i |C_i − l_i|` at `pose`, m.
+    pub residual: f64,
+}
+
+/// Why forward kinematics gave no answer. Never a silent wrong pose.
+#[derive(Clone, Copy, Debug, Error, PartialEq)]
+pub enum FkError {
+    /// A requested leg length is not a finite positive number.
+    #[error("leg length l{} = {value} must be a finite number > 0", index + 1)]
+    InvalidLength {
+        /// Leg index, 0-based.
+        index: usize,
+        /// The offending length.
+        value: f64,
+    },
+    /// The guess is not a finite pose.
+    #[error("the initial guess is not a finite pose")]
+    InvalidGuess,
+    /// The Jacobian became singular on the way.
+    #[error("singular Jacobian after {iterations} iterations (residual {residual:.3e} m)")]
+    Singular {
+        /// Iterations done.
+        iterations: usize,
+        /// Leg-length residual reached, m.
+        residual: f64,
+    },
+    /// The iteration limit was reached, or no step reduced the residual (the lengths are
+    /// probably unreachable).
+    #[error("no convergence after {iterations} iterations (residual {residual:.3e} m); the lengths may be unreachable")]
+    NotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// Leg-length residual reached, m.
+        residual: f64,
+    },
+}
+
+/// The leg residuals `C_i − l_i` and the leg vectors at a pose.
+#[inline(always)]
+fn residuals(
+    g: &Geometry,
+    lengths: &[f64; 6],
+    t: &Vector3<f64>,
+    q: &UnitQuaternion<f64>,
+    rb: &mut [Vector3<f64>; 6],
+    r: &mut [Vector3<f64>; 6],
+    f: &mut Vector6<f64>,
+) {
+    let rot = q.to_rotation_matrix();
+    for i in 0..6 {
+        rb[i] = rot * g.platform()[i];
+        r[i] = t + rb[i] - g.base()[i];
+        f[i] = r[i].norm() - lengths[i];
+    }
+}
+
+/// Forward kinematics by Newton–Raphson from `guess`.
+///
+/// Each step solves `J δ = −f` with the analytic leg Jacobian ([`crate::jacobian`]) and
+/// updates the pose exactly on SE(3): `t ← t + α δt`, `R ← exp(α δθ) R`, with no Euler
+/// angles to wrap or lock. A backtracking line search (α halved until the residual norm
+/// decreases) keeps cold starts from far guesses on course; near the solution the full
+/// step is always taken and convergence is quadratic. Allocation-free.
+///
+/// ```
+/// use stewart_kinematics::{builtin_cpr, fk, leg_lengths, pose::from_xyz_rpy_deg};
+/// let g = builtin_cpr();
+/// let truth = from_xyz_rpy_deg([0.05, 0.02, 0.70, 5.0, -4.0, 10.0]);
+/// let l = leg_lengths(&g, &truth);
+/// let s = fk::newton(&g, &l, &g.home_pose(), &fk::NewtonOptions::default()).unwrap();
+/// assert!(s.residual <= 1e-12);
+/// assert!(s.pose.rotation.angle_to(&truth.rotation) < 1e-10);
+/// ```
+pub fn newton(
+    g: &Geometry,
+    lengths: &[f64; 6],
+    guess: &Isometry3<f64>,
+    opts: &NewtonOptions,
+) -> Result<FkSolution, FkError> {
+    super::check_lengths(lengths)?;
+    let mut t = guess.translation.vector;
+    let mut q = guess.rotation;
+    if !(t.iter().all(|v| v.is_finite()) && q.coords.iter().all(|v| v.is_finite())) {
+        return Err(FkError::InvalidGuess);
+    }
+    let mut rb = [Vector3::zeros(); 6];
+    let mut r = [Vector3::zeros(); 6];
+    let mut f = Vector6::zeros();
+    residuals(g, lengths, &t, &q, &mut rb, &mut r, &mut f);
+    let mut norm2 = f.norm_squared();
+    let (mut rb_n, mut r_n, mut f_n) = (rb, r, f);
+    for it in 0..=opts.max_iterations {
+        let residual = f.amax();
+        if residual <= opts.tolerance {
+            return Ok(FkSolution {
+                pose: Isometry3::from_parts(Translation3::from(t), q),
+                iterations: it,
+                residual,
+            });
+        }
+        if it == opts.max_iterations || !residual.is_finite() {
+            return Err(FkError::NotConverged {
+                iterations: it,
+                residual,
+            });
+        }
+        let mut j = Matrix6::zeros();
+        for i in 0..6 {
+            let u = r[i] / r[i].norm();
+            let m = rb[i].cross(&u);
+            j.fixed_view_mut::<1, 3>(i, 0).copy_from(&u.transpose());
+            j.fixed_view_mut::<1, 3>(i, 3).copy_from(&m.transpose());
+        }
+        let delta = match j.lu().solve(&(-f)) {
+            Some(d) if d.iter().all(|v| v.is_finite()) => d,
+            _ => {
+                return Err(FkError::Singular {
+                    iterations: it,
+                    residual,
+                })
+            }
+        };
+        let dt = delta.fixed_rows::<3>(0).into_owned();
+        let dth = delta.fixed_rows::<3>(3).into_owned();
+        let mut alpha = 1.0;
+        let mut accepted = false;
+        for _ in 0..30 {
+            let t_n = t + dt * alpha;
+            let q_n = UnitQuaternion::from_scaled_axis(dth * alpha) * q;
+            residuals(g, lengths, &t_n, &q_n, &mut rb_n, &mut r_n, &mut f_n);
+            let n2 = f_n.norm_squared();
+            // Armijo condition on ½|f|²; the exact-zero case accepts a perfect step.
+            if n2 <= (1.0 - 1e-4 * alpha) * norm2 || n2 == 0.0 {
+                t = t_n;
+                q = q_n;
+                (rb, r, f, norm2) = (rb_n, r_n, f_n, n2);
+                accepted = true;
+                break;
+            }
+            alpha *= 0.5;
+        }
+        if !accepted {
+            // No step reduces the residual: a local minimum of |f| (unreachable lengths)
+            // or the rounding floor above the tolerance.
+            return Err(FkError::NotConverged {
+                iterations: it + 1,
+                residual,
+            });
+        }
+    }
+    Err(FkError::NotConverged {
+        iterations: opts.max_iterations,
+        residual: f.amax(),
+    })
+}

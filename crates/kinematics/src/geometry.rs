@@ -1,0 +1,297 @@
+//! Joint layout of a 6-UPS platform and its validation.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use thiserror::Error;
+
+/// Length limits of the six identical linear actuators, in metres (joint centre to joint
+/// centre).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegLimits {
+    /// Shortest length (fully retracted).
+    pub min: f64,
+    /// Longest length (fully extended).
+    pub max: f64,
+}
+
+impl LegLimits {
+    /// Validated limits: finite, `0 < min < max`.
+    pub fn new(min: f64, max: f64) -> Result<Self, GeometryError> {
+        if !(min.is_finite() && min > 0.0) {
+            return Err(GeometryError::Invalid {
+                field: "actuators.min_length".into(),
+                value: min,
+                why: "must be a finite number > 0".into(),
+            });
+        }
+        if !(max.is_finite() && max > min) {
+            return Err(GeometryError::Invalid {
+                field: "actuators.max_length".into(),
+                value: max,
+                why: format!("must be a finite number > min_length = {min}"),
+            });
+        }
+        Ok(LegLimits { min, max })
+    }
+
+    /// The stroke `max − min`.
+    pub fn stroke(&self) -> f64 {
+        self.max - self.min
+    }
+
+    /// Whether `l` lies within `[min, max]`.
+    pub fn contains(&self, l: f64) -> bool {
+        l >= self.min && l <= self.max
+    }
+}
+
+/// An invalid geometry, naming the offending field.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum GeometryError {
+    /// A value out of its range.
+    #[error("{field} = {value} {why}")]
+    Invalid {
+        /// Field name, e.g. `joints.base[2][1]`.
+        field: String,
+        /// The offending value.
+        value: f64,
+        /// What the value must be.
+        why: String,
+    },
+    /// A layout that no platform can have.
+    #[error("{field}: {why}")]
+    Degenerate {
+        /// Field name, e.g. `joints.platform`.
+        field: String,
+        /// What is wrong.
+        why: String,
+    },
+}
+
+/// The shorthand for two regular hexagonal rings: joints in pairs on a circle.
+///
+/// Ring 1 carries its universal joints in pairs centred at 0°, 120° and 240°, each pair
+/// spread by `± base_half_angle_deg`; ring 2 carries its spherical joints in pairs centred at
+/// 60°, 180° and 300°, spread by `± platform_half_angle_deg`. Leg `2k` (base joint at
+/// `120k − α`) meets the platform joint at `120k − 60 + β`, leg `2k + 1` (base joint at
+/// `120k + α`) the one at `120k + 60 − β`: the classic zig-zag of a 6-6 Gough platform.
+/// Both rings lie in their own `z = 0` plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HexRings {
+    /// Radius of the circle through ring 1's universal joints, m.
+    pub base_radius: f64,
+    /// Radius of the circle through ring 2's spherical joints, m.
+    pub platform_radius: f64,
+    /// Half the angular spacing of a joint pair on ring 1, degrees (0 < α < 60).
+    pub base_half_angle_deg: f64,
+    /// Half the angular spacing of a joint pair on ring 2, degrees (0 < β < 60).
+    pub platform_half_angle_deg: f64,
+}
+
+/// A validated 6-6 joint layout with optional actuator limits.
+///
+/// ```
+/// use stewart_kinematics::{Geometry, HexRings, LegLimits};
+/// let rings = HexRings { base_radius: 0.5, platform_radius: 0.4,
+///                        base_half_angle_deg: 10.0, platform_half_angle_deg: 20.0 };
+/// let g = Geometry::hexagonal(&rings, Some(LegLimits::new(0.5, 0.9).unwrap())).unwrap();
+/// assert!((g.base()[0].norm() - 0.5).abs() < 1e-15);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Geometry {
+    base: [Vector3<f64>; 6],
+    platform: [Vector3<f64>; 6],
+    limits: Option<LegLimits>,
+}
+
+/// Joints closer than this are taken as coincident, m.
+const MIN_JOINT_SPACING: f64 = 1e-9;
+
+impl Geometry {
+    /// A geometry from explicit joint positions: `base[i]` is `a_i` in the ring-1 frame,
+    /// `platform[i]` is `b_i` in the ring-2 frame.
+    ///
+    /// Rejects non-finite coordinates, coincident joints on one ring and joints that are
+    /// all on one line (such a ring cannot hold the platform in six degrees of freedom).
+    pub fn new(
+        base: [Vector3<f64>; 6],
+        platform: [Vector3<f64>; 6],
+        limits: Option<LegLimits>,
+    ) -> Result<Self, GeometryError> {
+        check_ring(&base, "joints.base")?;
+        check_ring(&platform, "joints.platform")?;
+        if let Some(l) = limits {
+            LegLimits::new(l.min, l.max)?;
+        }
+        Ok(Geometry {
+            base,
+            platform,
+            limits,
+        })
+    }
+
+    /// Two regular hexagonal rings, see [`HexRings`].
+    pub fn hexagonal(rings: &HexRings, limits: Option<LegLimits>) -> Result<Self, GeometryError> {
+        let positive = |field: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(GeometryError::Invalid {
+                    field: field.into(),
+                    value: v,
+                    why: "must be a finite number > 0".into(),
+                })
+            }
+        };
+        let half = |field: &str, v: f64| {
+            if v.is_finite() && v > 0.0 && v < 60.0 {
+                Ok(())
+            } else {
+                Err(GeometryError::Invalid {
+                    field: field.into(),
+                    value: v,
+                    why: "must lie strictly between 0 and 60 degrees".into(),
+                })
+            }
+        };
+        positive("rings.base_radius", rings.base_radius)?;
+        positive("rings.platform_radius", rings.platform_radius)?;
+        half("rings.base_half_angle_deg", rings.base_half_angle_deg)?;
+        half(
+            "rings.platform_half_angle_deg",
+            rings.platform_half_angle_deg,
+        )?;
+        let on_circle = |r: f64, deg: f64| {
+            let a = deg.to_radians();
+            Vector3::new(r * a.cos(), r * a.sin(), 0.0)
+        };
+        let (alpha, beta) = (rings.base_half_angle_deg, rings.platform_half_angle_deg);
+        let mut base = [Vector3::zeros(); 6];
+        let mut platform = [Vector3::zeros(); 6];
+        for k in 0..3 {
+            let c = 120.0 * k as f64;
+            base[2 * k] = on_circle(rings.base_radius, c - alpha);
+            base[2 * k + 1] = on_circle(rings.base_radius, c + alpha);
+            platform[2 * k] = on_circle(rings.platform_radius, c - 60.0 + beta);
+            platform[2 * k + 1] = on_circle(rings.platform_radius, c + 60.0 - beta);
+        }
+        Geometry::new(base, platform, limits)
+    }
+
+    /// Universal joints `a_i` in the ring-1 frame.
+    pub fn base(&self) -> &[Vector3<f64>; 6] {
+        &self.base
+    }
+
+    /// Spherical joints `b_i` in the ring-2 frame.
+    pub fn platform(&self) -> &[Vector3<f64>; 6] {
+        &self.platform
+    }
+
+    /// Actuator length limits, if the geometry has them.
+    pub fn limits(&self) -> Option<LegLimits> {
+        self.limits
+    }
+
+    /// The same joints with other limits.
+    pub fn with_limits(&self, limits: Option<LegLimits>) -> Result<Self, GeometryError> {
+        Geometry::new(self.base, self.platform, limits)
+    }
+
+    /// Mean distance of ring 2's joints from its origin: the length that makes rotations
+    /// and translations comparable in [`crate::conditioning`].
+    pub fn characteristic_length(&self) -> f64 {
+        let r: f64 = self.platform.iter().map(|b| b.norm()).sum::<f64>() / 6.0;
+        if r > 0.0 {
+            r
+        } else {
+            1.0
+        }
+    }
+
+    /// The home pose: ring 2 parallel to ring 1, its origin on ring 1's z axis, at the
+    /// height where the mean leg length is mid-stroke (or, without limits, where the mean
+    /// leg length equals the mean joint-circle radius).
+    pub fn home_pose(&self) -> Isometry3<f64> {
+        let target = match self.limits {
+            Some(l) => 0.5 * (l.min + l.max),
+            None => {
+                let rb: f64 = self.base.iter().map(|a| a.norm()).sum::<f64>() / 6.0;
+                0.5 * (rb + self.characteristic_length())
+            }
+        };
+        // Mean length grows monotonically with height z >= z_min; bisect on it.
+        let mean_at = |z: f64| -> f64 {
+            (0..6)
+                .map(|i| (Vector3::new(0.0, 0.0, z) + self.platform[i] - self.base[i]).norm())
+                .sum::<f64>()
+                / 6.0
+        };
+        let z_offset = (0..6)
+            .map(|i| self.platform[i].z - self.base[i].z)
+            .sum::<f64>()
+            / 6.0;
+        let mut lo = -z_offset;
+        let mut hi = lo + target.max(1e-3) * 2.0 + 1.0;
+        while mean_at(hi) < target {
+            hi += hi - lo;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mean_at(mid) < target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Isometry3::from_parts(
+            Translation3::new(0.0, 0.0, 0.5 * (lo + hi)),
+            UnitQuaternion::identity(),
+        )
+    }
+}
+
+fn check_ring(points: &[Vector3<f64>; 6], field: &str) -> Result<(), GeometryError> {
+    for (i, p) in points.iter().enumerate() {
+        for (k, v) in p.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(GeometryError::Invalid {
+                    field: format!("{field}[{i}][{k}]"),
+                    value: *v,
+                    why: "must be a finite number".into(),
+                });
+            }
+        }
+    }
+    for i in 0..6 {
+        for j in (i + 1)..6 {
+            if (points[i] - points[j]).norm() < MIN_JOINT_SPACING {
+                return Err(GeometryError::Degenerate {
+                    field: field.into(),
+                    why: format!("joints {i} and {j} coincide"),
+                });
+            }
+        }
+    }
+    // All six on one line? Find the farthest pair, then the largest distance from that line.
+    let (mut i0, mut j0, mut dmax) = (0, 1, 0.0);
+    for i in 0..6 {
+        for j in (i + 1)..6 {
+            let d = (points[i] - points[j]).norm();
+            if d > dmax {
+                (i0, j0, dmax) = (i, j, d);
+            }
+        }
+    }
+    let axis = (points[j0] - points[i0]) / dmax;
+    let off_line = points
+        .iter()
+        .map(|p| (p - points[i0]).cross(&axis).norm())
+        .fold(0.0, f64::max);
+    if off_line < 1e-6 * dmax {
+        return Err(GeometryError::Degenerate {
+            field: field.into(),
+            why: "all six joints lie on one line".into(),
+        });
+    }
+    Ok(())
+}

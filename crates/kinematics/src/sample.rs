@@ -1,0 +1,75 @@
+//! Seeded random poses inside a platform's workspace, for tests, sweeps and benchmarks.
+
+use crate::{leg_lengths, pose::from_xyz_rpy_deg, within_limits, Geometry};
+use nalgebra::Isometry3;
+use rand::Rng;
+
+/// A box of poses around [`Geometry::home_pose`]: position offsets up to `± position` (m)
+/// in x and y and `± height` (m) in z, roll and pitch up to `± tilt_deg`, yaw up to
+/// `± twist_deg`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseBox {
+    /// Half-width of the x and y offsets, m.
+    pub position: f64,
+    /// Half-width of the z offset, m.
+    pub height: f64,
+    /// Half-width of roll and pitch, degrees.
+    pub tilt_deg: f64,
+    /// Half-width of yaw, degrees.
+    pub twist_deg: f64,
+}
+
+impl PoseBox {
+    /// A box scaled to the geometry: 15 % of the platform radius sideways, 35 % of the
+    /// stroke (or of the radius without limits) up and down, 10° of tilt and 15° of twist.
+    pub fn for_geometry(g: &Geometry) -> Self {
+        let r = g.characteristic_length();
+        let h = g.limits().map(|l| 0.35 * l.stroke()).unwrap_or(0.35 * r);
+        PoseBox {
+            position: 0.15 * r,
+            height: h,
+            tilt_deg: 10.0,
+            twist_deg: 15.0,
+        }
+    }
+}
+
+/// A uniformly drawn pose of `bx` whose leg lengths respect the geometry's limits
+/// (rejection sampling; `None` after 1000 draws outside the limits).
+///
+/// ```
+/// use rand::SeedableRng;
+/// use stewart_kinematics::{builtin_cpr, leg_lengths, within_limits, sample};
+/// let g = builtin_cpr();
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+/// let p = sample::workspace_pose(&g, &sample::PoseBox::for_geometry(&g), &mut rng).unwrap();
+/// assert!(within_limits(&g, &leg_lengths(&g, &p)));
+/// ```
+pub fn workspace_pose<R: Rng + ?Sized>(
+    g: &Geometry,
+    bx: &PoseBox,
+    rng: &mut R,
+) -> Option<Isometry3<f64>> {
+    let z0 = g.home_pose().translation.vector.z;
+    let mut sym = |h: f64| {
+        if h > 0.0 {
+            rng.random_range(-h..h)
+        } else {
+            0.0
+        }
+    };
+    for _ in 0..1000 {
+        let p = from_xyz_rpy_deg([
+            sym(bx.position),
+            sym(bx.position),
+            z0 + sym(bx.height),
+            sym(bx.tilt_deg),
+            sym(bx.tilt_deg),
+            sym(bx.twist_deg),
+        ]);
+        if within_limits(g, &leg_lengths(g, &p)) {
+            return Some(p);
+        }
+    }
+    None
+}
