@@ -3,9 +3,23 @@
 //!
 //! * [`euler`]: Euler parameters, the seed's `A = (2e0² − 1)I + 2(eeᵀ + e0ẽ)` and the
 //!   `G`, `L`, `B` matrices.
+//! * [`Body`], [`Marker`], [`Joint`], [`System`]: bodies with coordinates
+//!   `q_k = [x, y, z, e0, e1, e2, e3]`, joints as constraint equations, and the stacked
+//!   `φ(q)`, `φ_q` and `γ`.
+//! * [`position`]: Newton–Raphson position analysis of a [`System`].
 
 pub mod euler;
+pub mod position;
+pub mod primitives;
 
+mod body;
 mod error;
+mod joint;
+mod marker;
+mod system;
 
+pub use body::{Body, BodyRef, BodyState, COORDS_PER_BODY};
 pub use error::MultibodyError;
+pub use joint::{Joint, MAX_JOINT_EQUATIONS};
+pub use marker::Marker;
+pub use system::System;
