@@ -7,7 +7,10 @@
 //!   `q_k = [x, y, z, e0, e1, e2, e3]`, joints as constraint equations, and the stacked
 //!   `φ(q)`, `φ_q` and `γ`.
 //! * [`position`]: Newton–Raphson position analysis of a [`System`].
+//! * [`cpr`]: the seed's 49-equation forward kinematics of the 6-UPS robot (eq. (4)),
+//!   solved by block elimination, with singularity measures of `φ_q`.
 
+pub mod cpr;
 pub mod euler;
 pub mod position;
 pub mod primitives;
