@@ -14,7 +14,7 @@
 //! * [`fk::newton`]: fast forward kinematics by Newton–Raphson on SO(3).
 //! * [`fk::constraints`]: the seed's formulation, Newton–Raphson on 49 constraint
 //!   equations in Euler parameters over 7 bodies (seed eq. 4).
-//! * `assembly`: every real assembly mode of given leg lengths.
+//! * [`assembly`]: every real assembly mode of given leg lengths.
 //!
 //! ```
 //! use stewart_kinematics::{builtin_cpr, fk, leg_lengths};
@@ -27,7 +27,7 @@
 //! assert!(sol.residual <= 1e-12);
 //! ```
 
-// pub mod assembly;
+pub mod assembly;
 mod builtin;
 pub mod fk;
 mod geometry;

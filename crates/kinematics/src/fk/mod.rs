@@ -9,6 +9,7 @@
 //! [`crate::assembly`] finds them all.
 
 mod newton;
+mod solve6;
 
 pub use newton::{newton, FkError, FkSolution, NewtonOptions};
 

@@ -1,7 +1,8 @@
 //! Forward kinematics by Newton–Raphson on the six leg equations.
 
+use super::solve6::solve6;
 use crate::{Geometry, Vector3};
-use nalgebra::{Isometry3, Matrix6, Translation3, UnitQuaternion, Vector6};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector6};
 use thiserror::Error;
 
 /// Stopping rules of [`newton`].
@@ -74,14 +75,16 @@ fn residuals(
     t: &Vector3<f64>,
     q: &UnitQuaternion<f64>,
     rb: &mut [Vector3<f64>; 6],
-    r: &mut [Vector3<f64>; 6],
+    u: &mut [Vector3<f64>; 6],
     f: &mut Vector6<f64>,
 ) {
     let rot = q.to_rotation_matrix();
     for i in 0..6 {
         rb[i] = rot * g.platform()[i];
-        r[i] = t + rb[i] - g.base()[i];
-        f[i] = r[i].norm() - lengths[i];
+        let r = t + rb[i] - g.base()[i];
+        let c = r.norm();
+        u[i] = r / c;
+        f[i] = c - lengths[i];
     }
 }
 
@@ -115,11 +118,11 @@ pub fn newton(
         return Err(FkError::InvalidGuess);
     }
     let mut rb = [Vector3::zeros(); 6];
-    let mut r = [Vector3::zeros(); 6];
+    let mut u = [Vector3::zeros(); 6];
     let mut f = Vector6::zeros();
-    residuals(g, lengths, &t, &q, &mut rb, &mut r, &mut f);
+    residuals(g, lengths, &t, &q, &mut rb, &mut u, &mut f);
     let mut norm2 = f.norm_squared();
-    let (mut rb_n, mut r_n, mut f_n) = (rb, r, f);
+    let (mut rb_n, mut u_n, mut f_n) = (rb, u, f);
     for it in 0..=opts.max_iterations {
         let residual = f.amax();
         if residual <= opts.tolerance {
@@ -135,36 +138,33 @@ pub fn newton(
                 residual,
             });
         }
-        let mut j = Matrix6::zeros();
+        // The leg Jacobian, rows [u_iᵀ, (R b_i × u_i)ᵀ] (see crate::jacobian).
+        let mut j = [[0.0; 6]; 6];
+        let mut delta: [f64; 6] = std::array::from_fn(|i| -f[i]);
         for i in 0..6 {
-            let u = r[i] / r[i].norm();
-            let m = rb[i].cross(&u);
-            j.fixed_view_mut::<1, 3>(i, 0).copy_from(&u.transpose());
-            j.fixed_view_mut::<1, 3>(i, 3).copy_from(&m.transpose());
+            let m = rb[i].cross(&u[i]);
+            j[i] = [u[i].x, u[i].y, u[i].z, m.x, m.y, m.z];
         }
-        let delta = match j.lu().solve(&(-f)) {
-            Some(d) if d.iter().all(|v| v.is_finite()) => d,
-            _ => {
-                return Err(FkError::Singular {
-                    iterations: it,
-                    residual,
-                })
-            }
-        };
-        let dt = delta.fixed_rows::<3>(0).into_owned();
-        let dth = delta.fixed_rows::<3>(3).into_owned();
+        if !solve6(&mut j, &mut delta) {
+            return Err(FkError::Singular {
+                iterations: it,
+                residual,
+            });
+        }
+        let dt = Vector3::new(delta[0], delta[1], delta[2]);
+        let dth = Vector3::new(delta[3], delta[4], delta[5]);
         let mut alpha = 1.0;
         let mut accepted = false;
         for _ in 0..30 {
             let t_n = t + dt * alpha;
             let q_n = UnitQuaternion::from_scaled_axis(dth * alpha) * q;
-            residuals(g, lengths, &t_n, &q_n, &mut rb_n, &mut r_n, &mut f_n);
+            residuals(g, lengths, &t_n, &q_n, &mut rb_n, &mut u_n, &mut f_n);
             let n2 = f_n.norm_squared();
             // Armijo condition on ½|f|²; the exact-zero case accepts a perfect step.
             if n2 <= (1.0 - 1e-4 * alpha) * norm2 || n2 == 0.0 {
                 t = t_n;
                 q = q_n;
-                (rb, r, f, norm2) = (rb_n, r_n, f_n, n2);
+                (rb, u, f, norm2) = (rb_n, u_n, f_n, n2);
                 accepted = true;
                 break;
             }
