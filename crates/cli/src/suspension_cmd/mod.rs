@@ -1,0 +1,323 @@
+//! `stewart suspension`: the receiver platform on the cable-suspended car in the wind.
+//!
+//! `stewart suspension [--scenario S.toml] [--controller C] [--seed N] [--duration S]
+//! [--out DIR] [--json]` runs one controller; `stewart suspension compare [...]` runs them
+//! all on the same wind and prints the RMS table of both platforms.
+
+mod plots;
+mod scenario_file;
+mod series;
+
+use crate::error::{CliError, CliResult};
+use crate::output;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::json;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use stewart_suspension::build::{build, System};
+use stewart_suspension::config::ControllerKind;
+use stewart_suspension::sim::{simulate, Run, RunOptions};
+use stewart_suspension::SuspensionError;
+
+/// Options shared by a run and a comparison.
+#[derive(clap::Args, Clone, Debug)]
+pub struct CommonArgs {
+    /// Scenario file (default: the built-in `fast-feed`).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Seed of the wind and the sensor noise (default: the scenario's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Simulated time in seconds (default: the scenario's).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Directory for summary.json, the time series and the plots.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the summary as one JSON document on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Arguments of `stewart suspension`.
+#[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SuspensionArgs {
+    #[command(subcommand)]
+    action: Option<Action>,
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Controller: none, pd, pd-predict or kalman (default: the scenario's).
+    #[arg(long)]
+    controller: Option<String>,
+}
+
+#[derive(clap::Subcommand, Debug)]
+enum Action {
+    /// Run every controller on the same wind and print the RMS table of both platforms.
+    Compare(CommonArgs),
+}
+
+/// Files a run writes (removed first so a failed run leaves nothing complete-looking).
+const RUN_FILES: [&str; 4] = [
+    "summary.json",
+    "timeseries.csv",
+    "displacement.svg",
+    "spectrum.svg",
+];
+/// Files a comparison writes.
+const COMPARE_FILES: [&str; 4] = ["summary.json", "compare.csv", "displacement.svg", "rms.svg"];
+
+/// Runs `stewart suspension`.
+pub fn run(args: &SuspensionArgs) -> CliResult {
+    match &args.action {
+        Some(Action::Compare(c)) => compare(c),
+        None => single(&args.common, args.controller.as_deref()),
+    }
+}
+
+fn library_error(origin: &str, e: SuspensionError) -> CliError {
+    match e {
+        SuspensionError::Invalid { .. } | SuspensionError::Layout { .. } => {
+            CliError::input(format!("{origin}: {e}"))
+        }
+        _ => CliError::compute(format!("{origin}: {e}")),
+    }
+}
+
+/// Loads, overrides and builds the scenario.
+fn prepare(c: &CommonArgs) -> CliResult<(System, scenario_file::Loaded, RunOptionsBase)> {
+    let mut loaded = scenario_file::load(c.scenario.as_deref())?;
+    if let Some(d) = c.duration {
+        if !(d.is_finite() && d > 0.0 && d <= 1e6) {
+            return Err(CliError::input(format!(
+                "--duration = {d} must be a number of seconds in (0, 1e6]"
+            )));
+        }
+        loaded.scenario.simulation.duration_s = d;
+    }
+    let seed = c.seed.unwrap_or(loaded.scenario.simulation.seed);
+    loaded.scenario.simulation.seed = seed;
+    let sys = build(&loaded.scenario).map_err(|e| library_error(&loaded.origin, e))?;
+    let base = RunOptionsBase {
+        duration: loaded.scenario.simulation.duration_s,
+        seed,
+    };
+    Ok((sys, loaded, base))
+}
+
+struct RunOptionsBase {
+    duration: f64,
+    seed: u64,
+}
+
+fn parse_controller(name: &str) -> CliResult<ControllerKind> {
+    ControllerKind::from_name(name).ok_or_else(|| {
+        let all: Vec<&str> = ControllerKind::ALL.iter().map(|c| c.name()).collect();
+        CliError::input(format!(
+            "--controller = {name} is not one of {}",
+            all.join(", ")
+        ))
+    })
+}
+
+fn progress_bar(json: bool, total: u64, label: &str) -> Option<ProgressBar> {
+    if json || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let pb = ProgressBar::new(total);
+    if let Ok(style) = ProgressStyle::with_template("{prefix} [{bar:40}] {pos}% {elapsed}") {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb.set_prefix(label.to_string());
+    Some(pb)
+}
+
+fn run_one(
+    sys: &System,
+    kind: ControllerKind,
+    base: &RunOptionsBase,
+    pb: Option<&ProgressBar>,
+) -> CliResult<Run> {
+    let opts = RunOptions {
+        controller: kind,
+        duration: base.duration,
+        seed: base.seed,
+        settle: 0.0,
+    };
+    let mut last = 0u64;
+    let mut tick = |f: f64| {
+        if let Some(pb) = pb {
+            let pos = (f * 100.0) as u64;
+            if pos > last {
+                pb.set_position(pos);
+                last = pos;
+            }
+        }
+    };
+    simulate(sys, &opts, &mut tick)
+        .map_err(|e| CliError::compute(format!("controller {}: {e}", kind.name())))
+}
+
+/// Summary JSON of one run, with the scenario's modes.
+fn summary_json(name: &str, sys: &System, run: &Run) -> serde_json::Value {
+    let mut v = serde_json::to_value(&run.summary).unwrap_or_else(|_| json!({}));
+    if let Some(map) = v.as_object_mut() {
+        map.insert("scenario".into(), json!(name));
+        map.insert(
+            "natural_frequencies_hz".into(),
+            json!(sys.modes.frequencies),
+        );
+        map.insert("modal_damping_ratios".into(), json!(sys.modes.damping));
+    }
+    v
+}
+
+fn prepare_out(dir: Option<&Path>, names: &[&str]) -> CliResult<()> {
+    if let Some(d) = dir {
+        output::create_dir(d)?;
+        output::remove_stale(d, names)?;
+    }
+    Ok(())
+}
+
+fn single(c: &CommonArgs, controller: Option<&str>) -> CliResult {
+    let (sys, loaded, base) = prepare(c)?;
+    let kind = match controller {
+        Some(n) => parse_controller(n)?,
+        None => sys.scenario.control.controller,
+    };
+    prepare_out(c.out.as_deref(), &RUN_FILES)?;
+    let pb = progress_bar(c.json, 100, kind.name());
+    let run = run_one(&sys, kind, &base, pb.as_ref())?;
+    if let Some(pb) = pb {
+        pb.finish_and_clear();
+    }
+    let summary = summary_json(&loaded.name, &sys, &run);
+    if let Some(d) = &c.out {
+        output::write_atomic(
+            &d.join("timeseries.csv"),
+            series::csv(&run.records).as_bytes(),
+        )?;
+        plots::displacement(&d.join("displacement.svg"), &[(kind, &run)])?;
+        plots::spectrum(&d.join("spectrum.svg"), &run, &sys)?;
+        output::write_atomic(
+            &d.join("summary.json"),
+            output::json_string(&summary)?.as_bytes(),
+        )?;
+    }
+    if c.json {
+        print!("{}", output::json_string(&summary)?);
+    } else {
+        print_table(&loaded.name, &sys, &[&run]);
+    }
+    Ok(())
+}
+
+fn compare(c: &CommonArgs) -> CliResult {
+    let (sys, loaded, base) = prepare(c)?;
+    prepare_out(c.out.as_deref(), &COMPARE_FILES)?;
+    let pb = progress_bar(c.json, 100, "compare");
+    let results: Vec<CliResult<Run>> = ControllerKind::ALL
+        .par_iter()
+        .map(|&k| {
+            run_one(
+                &sys,
+                k,
+                &base,
+                if k == ControllerKind::None {
+                    pb.as_ref()
+                } else {
+                    None
+                },
+            )
+        })
+        .collect();
+    if let Some(pb) = pb {
+        pb.finish_and_clear();
+    }
+    let runs: Vec<Run> = results.into_iter().collect::<CliResult<_>>()?;
+    let summaries: Vec<serde_json::Value> = runs
+        .iter()
+        .map(|r| summary_json(&loaded.name, &sys, r))
+        .collect();
+    let doc = json!({
+        "scenario": loaded.name,
+        "seed": base.seed,
+        "duration_s": runs.first().map(|r| r.summary.duration_s).unwrap_or(0.0),
+        "lowest_natural_frequency_hz": sys.modes.frequencies[0],
+        "controllers": summaries,
+    });
+    if let Some(d) = &c.out {
+        output::write_atomic(
+            &d.join("compare.csv"),
+            series::compare_csv(&runs).as_bytes(),
+        )?;
+        let pairs: Vec<(ControllerKind, &Run)> = ControllerKind::ALL
+            .iter()
+            .copied()
+            .zip(runs.iter())
+            .collect();
+        plots::displacement(&d.join("displacement.svg"), &pairs)?;
+        plots::rms_bars(&d.join("rms.svg"), &pairs)?;
+        output::write_atomic(
+            &d.join("summary.json"),
+            output::json_string(&doc)?.as_bytes(),
+        )?;
+    }
+    if c.json {
+        print!("{}", output::json_string(&doc)?);
+    } else {
+        let refs: Vec<&Run> = runs.iter().collect();
+        print_table(&loaded.name, &sys, &refs);
+    }
+    Ok(())
+}
+
+fn print_table(name: &str, sys: &System, runs: &[&Run]) {
+    let first = runs.first().map(|r| &r.summary);
+    println!(
+        "scenario {name}: {:.0} s, seed {}, lowest natural frequency {:.3} Hz",
+        first.map(|s| s.duration_s).unwrap_or(0.0),
+        first.map(|s| s.seed).unwrap_or(0),
+        sys.modes.frequencies[0]
+    );
+    println!(
+        "{:<11} {:>10} {:>10} {:>10} {:>10} | {:>11} {:>11} {:>11} {:>11} | {:>5} {:>11} {:>9}",
+        "controller",
+        "base rms",
+        "base rms",
+        "base peak",
+        "base peak",
+        "recv rms",
+        "recv rms",
+        "recv peak",
+        "recv peak",
+        "spec",
+        "min cable",
+        "stroke"
+    );
+    println!(
+        "{:<11} {:>10} {:>10} {:>10} {:>10} | {:>11} {:>11} {:>11} {:>11} | {:>5} {:>11} {:>9}",
+        "", "m", "deg", "m", "deg", "mm", "deg", "mm", "deg", "", "kN", "m"
+    );
+    for r in runs {
+        let s = &r.summary;
+        println!(
+            "{:<11} {:>10.4} {:>10.3} {:>10.4} {:>10.3} | {:>11.3} {:>11.4} {:>11.3} {:>11.4} | {:>5} {:>11.1} {:>9.3}",
+            s.controller,
+            s.base.rms_position_m,
+            s.base.rms_orientation_deg,
+            s.base.peak_position_m,
+            s.base.peak_orientation_deg,
+            s.platform.rms_position_error_m * 1e3,
+            s.platform.rms_orientation_error_deg,
+            s.platform.peak_position_error_m * 1e3,
+            s.platform.peak_orientation_error_deg,
+            if s.meets_spec { "yes" } else { "no" },
+            s.min_cable_tension_n / 1e3,
+            s.max_leg_stroke_used_m,
+        );
+    }
+}

@@ -1,0 +1,184 @@
+//! The leg controllers.
+//!
+//! Every active controller is the same PD servo on each actuator,
+//!
+//! ```text
+//! F_i = F_i⁰ + K_p (C_i* − C_i) + K_d (Ċ_i* − Ċ_i),      |F_i| ≤ F_max
+//! ```
+//!
+//! with `F_i⁰` the static leg load, `C_i`, `Ċ_i` from the encoders, and the reference
+//! `C_i*` the inverse kinematics (seed eqs. 2–3) of the ring-2 target seen from an
+//! estimate of the base pose, clamped into the stroke. They differ in the estimate:
+//! `pd` takes the last measurement (and its backward difference for `Ċ*`), `pd-predict`
+//! extrapolates a line through the last measurements to the present, `kalman` filters
+//! the measurements with a constant-acceleration model and predicts with its velocity
+//! and acceleration. `none` locks the legs at their nominal lengths.
+
+use crate::config::ControllerKind;
+use crate::dynamics::Actuation;
+use crate::estimate::{extrapolate, last_measurement, BaseEstimate, PoseFilter};
+use crate::history::History;
+use crate::sensor::PoseSample;
+use nalgebra::Isometry3;
+use stewart_kinematics::{leg_lengths, Geometry};
+
+/// Gains and limits of the leg servos.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ServoGains {
+    /// Proportional gain, N/m.
+    pub kp: f64,
+    /// Derivative gain, N·s/m.
+    pub kd: f64,
+    /// Force limit, N.
+    pub max_force: f64,
+}
+
+/// Settings of the estimators.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EstimatorSettings {
+    /// Measurements in the `pd-predict` line.
+    pub window: usize,
+    /// Extra prediction horizon, s.
+    pub lead: f64,
+    /// Jerk spectral densities (position, rotation) of the Kalman filter.
+    pub jerk_psd: [f64; 2],
+    /// Measurement variances (position m², rotation rad²).
+    pub noise_var: [f64; 2],
+}
+
+/// A controller with its state.
+#[derive(Clone, Debug)]
+pub struct Controller {
+    kind: ControllerKind,
+    gains: ServoGains,
+    feedforward: [f64; 6],
+    nominal: [f64; 6],
+    geometry: Geometry,
+    mount: Isometry3<f64>,
+    target: Isometry3<f64>,
+    settings: EstimatorSettings,
+    history: History,
+    filter: Option<PoseFilter>,
+    previous_encoder: Option<[f64; 6]>,
+    saturated: usize,
+}
+
+/// Reference lengths and rates for a base estimate.
+fn reference(
+    g: &Geometry,
+    mount: &Isometry3<f64>,
+    target: &Isometry3<f64>,
+    e: &BaseEstimate,
+) -> ([f64; 6], [f64; 6]) {
+    let lengths_at = |pose: &Isometry3<f64>| leg_lengths(g, &((pose * mount).inverse() * target));
+    let l0 = lengths_at(&e.pose);
+    let dt = 1e-3;
+    let l1 = lengths_at(&e.advanced(dt));
+    (l0, std::array::from_fn(|i| (l1[i] - l0[i]) / dt))
+}
+
+impl Controller {
+    /// A controller holding ring 2 at `target` (global), for a car mounted via `mount`.
+    /// `feedforward` are the static leg forces, `nominal` the locked lengths, and
+    /// `(t0, car0)` the initial time and car pose (the history starts filled with it).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        kind: ControllerKind,
+        gains: ServoGains,
+        feedforward: [f64; 6],
+        nominal: [f64; 6],
+        geometry: Geometry,
+        mount: Isometry3<f64>,
+        target: Isometry3<f64>,
+        settings: EstimatorSettings,
+        initial: &[PoseSample],
+    ) -> Self {
+        let mut history = History::default();
+        for s in initial {
+            history.push(*s);
+        }
+        let filter = (kind == ControllerKind::Kalman).then(|| {
+            let first = initial.last().copied().unwrap_or(PoseSample {
+                time: 0.0,
+                pose: Isometry3::identity(),
+            });
+            PoseFilter::new(
+                &first.pose,
+                first.time,
+                settings.jerk_psd,
+                settings.noise_var,
+            )
+        });
+        Controller {
+            kind,
+            gains,
+            feedforward,
+            nominal,
+            geometry,
+            mount,
+            target,
+            settings,
+            history,
+            filter,
+            previous_encoder: None,
+            saturated: 0,
+        }
+    }
+
+    /// Takes a newly delivered measurement.
+    pub fn measure(&mut self, s: PoseSample) {
+        self.history.push(s);
+        if let Some(f) = &mut self.filter {
+            f.update(s.time, &s.pose);
+        }
+    }
+
+    /// Control steps at which some force hit its limit.
+    pub fn saturated_steps(&self) -> usize {
+        self.saturated
+    }
+
+    /// The current estimate of the base pose at time `t` (`None` for `none`).
+    pub fn estimate(&self, t: f64) -> Option<BaseEstimate> {
+        let horizon = t + self.settings.lead;
+        match self.kind {
+            ControllerKind::None => None,
+            ControllerKind::Pd => last_measurement(&self.history),
+            ControllerKind::PdPredict => extrapolate(&self.history, self.settings.window, horizon),
+            ControllerKind::Kalman => self.filter.as_ref().map(|f| f.predict(horizon)),
+        }
+    }
+
+    /// The actuation for the next control period, from encoder readings `encoders`
+    /// taken at time `t`, the control period being `dt`.
+    pub fn command(&mut self, t: f64, encoders: &[f64; 6], dt: f64) -> Actuation {
+        let Some(est) = self.estimate(t) else {
+            return Actuation::Locked(self.nominal);
+        };
+        let (mut lref, rref) = reference(&self.geometry, &self.mount, &self.target, &est);
+        if let Some(lim) = self.geometry.limits() {
+            for l in &mut lref {
+                *l = l.clamp(lim.min, lim.max);
+            }
+        }
+        let rates: [f64; 6] = match self.previous_encoder {
+            Some(p) => std::array::from_fn(|i| (encoders[i] - p[i]) / dt),
+            None => [0.0; 6],
+        };
+        self.previous_encoder = Some(*encoders);
+        let mut hit = false;
+        let forces = std::array::from_fn(|i| {
+            let f = self.feedforward[i]
+                + self.gains.kp * (lref[i] - encoders[i])
+                + self.gains.kd * (rref[i] - rates[i]);
+            if f.abs() > self.gains.max_force {
+                hit = true;
+            }
+            f.clamp(-self.gains.max_force, self.gains.max_force)
+        });
+        if hit {
+            self.saturated += 1;
+        }
+        Actuation::Forces(forces)
+    }
+}

@@ -1,0 +1,129 @@
+//! The coupled model: cable car, six legs, receiver platform, cables, drag, gravity.
+
+use crate::body::{Inertia, Snapshot};
+use crate::cable::Cable;
+use crate::leg::{Leg, LegBodies};
+use crate::wind::Drag;
+use nalgebra::{Isometry3, Vector3};
+use stewart_kinematics::Geometry;
+
+/// Hard stops at the ends of the actuator stroke: a stiff spring beyond each limit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EndStops {
+    /// Shortest length, m.
+    pub min: f64,
+    /// Longest length, m.
+    pub max: f64,
+    /// Spring rate beyond the limits, N/m.
+    pub stiffness: f64,
+}
+
+impl EndStops {
+    /// Force of the stops at length `l` (positive extends the leg), N.
+    #[inline]
+    pub fn force(&self, l: f64) -> f64 {
+        if l > self.max {
+            -self.stiffness * (l - self.max)
+        } else if l < self.min {
+            self.stiffness * (self.min - l)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Everything that defines the mechanics of the suspended Stewart platform.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// Gravity, m/s² (global).
+    pub gravity: Vector3<f64>,
+    /// Cable car inertia (body frame at its centre of mass).
+    pub car: Inertia,
+    /// Receiver platform inertia (body frame at its centre of mass).
+    pub platform: Inertia,
+    /// The six legs, joints in the car and platform body frames.
+    pub legs: [Leg; 6],
+    /// Leg bodies, or `None` for massless legs.
+    pub leg_bodies: Option<LegBodies>,
+    /// Suspension and stabilizing cables.
+    pub cables: Vec<Cable>,
+    /// Drag of the car.
+    pub car_drag: Drag,
+    /// Drag of the receiver platform.
+    pub platform_drag: Drag,
+    /// The Stewart platform's joints, ring-1 and ring-2 frames.
+    pub geometry: Geometry,
+    /// Ring-1 frame in the car's body frame.
+    pub mount: Isometry3<f64>,
+    /// Ring-2 frame in the platform's body frame.
+    pub ring2: Isometry3<f64>,
+    /// Actuator end stops, if the geometry has limits.
+    pub end_stops: Option<EndStops>,
+}
+
+impl Model {
+    /// Global pose of ring 2 (the receivers' reference frame) for a platform pose.
+    pub fn ring2_pose(&self, platform: &Isometry3<f64>) -> Isometry3<f64> {
+        platform * self.ring2
+    }
+
+    /// Platform body pose that puts ring 2 at `ring2` (global).
+    pub fn platform_pose_for_ring2(&self, ring2: &Isometry3<f64>) -> Isometry3<f64> {
+        ring2 * self.ring2.inverse()
+    }
+
+    /// Platform body pose for the car at `car` and ring 2 at `rel` in the ring-1 frame.
+    pub fn platform_pose_from_relative(
+        &self,
+        car: &Isometry3<f64>,
+        rel: &Isometry3<f64>,
+    ) -> Isometry3<f64> {
+        car * self.mount * rel * self.ring2.inverse()
+    }
+
+    /// Pose of ring 2 in the ring-1 frame (the Stewart platform's own pose).
+    pub fn relative_pose(&self, car: &Isometry3<f64>, platform: &Isometry3<f64>) -> Isometry3<f64> {
+        (car * self.mount).inverse() * platform * self.ring2
+    }
+
+    /// Total mass of the system, kg.
+    pub fn total_mass(&self) -> f64 {
+        let legs = self
+            .leg_bodies
+            .map(|b| 6.0 * (b.cylinder.mass + b.rod.mass))
+            .unwrap_or(0.0);
+        self.car.mass + self.platform.mass + legs
+    }
+
+    /// Legs from a geometry: joints mapped into the body frames, universal-joint axes
+    /// perpendicular to the legs at `home` and tangent to ring 1.
+    pub fn legs_from_geometry(
+        geometry: &Geometry,
+        mount: &Isometry3<f64>,
+        ring2: &Isometry3<f64>,
+        home: &Isometry3<f64>,
+    ) -> [Leg; 6] {
+        let normal = mount.rotation * Vector3::z();
+        std::array::from_fn(|i| {
+            let a_ring = geometry.base()[i];
+            let b_ring = geometry.platform()[i];
+            let base = mount * nalgebra::Point3::from(a_ring);
+            let tip = mount * (home * nalgebra::Point3::from(b_ring));
+            let u0 = (tip - base).normalize();
+            let mut h1 = normal.cross(&u0);
+            if h1.norm() < 1e-6 {
+                h1 = u0.cross(&Vector3::x());
+            }
+            Leg {
+                base: base.coords,
+                platform: (ring2 * nalgebra::Point3::from(b_ring)).coords,
+                u_axis: h1.normalize(),
+            }
+        })
+    }
+}
+
+/// Snapshots of both bodies of a state.
+pub fn snapshots(s: &crate::state::State) -> (Snapshot, Snapshot) {
+    (s.car.snapshot(), s.platform.snapshot())
+}

@@ -1,0 +1,333 @@
+//! A simulation run: wind, sensing, control and the integrator stepped together at the
+//! control rate, with the metrics and a time series recorded along the way.
+//!
+//! Each control period `h`: the sensor samples the car if due and delivers the
+//! measurements whose latency has passed; the controller reads the encoders and sets the
+//! actuation, held over the period (zero-order hold); one Runge–Kutta step advances the
+//! mechanics ([`crate::integrator`]). The run starts from the static equilibrium in the
+//! mean wind: with locked legs for `none`, with ring 2 on its target otherwise.
+
+use crate::build::System;
+use crate::config::ControllerKind;
+use crate::controller::{Controller, EstimatorSettings, ServoGains};
+use crate::dynamics::{mechanical_energy, Drive};
+use crate::error::SuspensionError;
+use crate::integrator::step;
+use crate::metrics::{BaseMetrics, PlatformMetrics, RmsPeak, Summary};
+use crate::motion::BaseMotion;
+use crate::sensor::{encoder, BaseSensor, PoseSample};
+use crate::state::State;
+use crate::statics::{equilibrium, Hold};
+use crate::wind::{WindField, WindParams};
+use nalgebra::{Isometry3, Vector3};
+
+/// What to run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunOptions {
+    /// Controller.
+    pub controller: ControllerKind,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Seed of the wind and the sensor noise.
+    pub seed: u64,
+    /// Metrics are taken from this time on, s.
+    pub settle: f64,
+}
+
+/// One row of the recorded time series.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Record {
+    /// Time, s.
+    pub time: f64,
+    /// Car position minus its design position, m.
+    pub base_offset: [f64; 3],
+    /// Car rotation from its design orientation (rotation vector), degrees.
+    pub base_rotation_deg: [f64; 3],
+    /// Ring-2 position minus its target, m.
+    pub platform_error: [f64; 3],
+    /// Ring-2 rotation from its target (rotation vector), degrees.
+    pub platform_rotation_error_deg: [f64; 3],
+    /// Actuator lengths, m.
+    pub lengths: [f64; 6],
+    /// Actuator forces, N.
+    pub forces: [f64; 6],
+    /// Smallest cable tension, N.
+    pub min_tension: f64,
+    /// Wind velocity, m/s.
+    pub wind: [f64; 3],
+}
+
+/// The outcome of a run.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// The summary.
+    pub summary: Summary,
+    /// The time series at the scenario's output rate.
+    pub records: Vec<Record>,
+}
+
+/// The wind of a scenario for `duration` seconds from `seed`.
+pub fn wind_field(sys: &System, duration: f64, seed: u64) -> WindField {
+    let w = &sys.scenario.wind;
+    if w.mean_speed == 0.0 {
+        return WindField::calm();
+    }
+    let p = WindParams {
+        mean_speed: w.mean_speed,
+        direction_deg: w.direction_deg,
+        spectrum: w.spectrum,
+        turbulence_intensity: w.turbulence_intensity,
+        length_scale: w.length_scale,
+        lateral_ratio: w.lateral_ratio,
+        vertical_ratio: w.vertical_ratio,
+        harmonics: w.harmonics,
+        max_frequency: w.max_frequency_hz,
+        sample_interval: 0.25 / w.max_frequency_hz,
+    };
+    WindField::generate(&p, duration + 1.0, seed)
+}
+
+/// The prescribed car motion of a scenario, if it has one.
+pub fn drive_of(sys: &System) -> Drive {
+    match &sys.scenario.base_motion {
+        None => Drive::Suspended,
+        Some(b) => Drive::Prescribed(BaseMotion {
+            center: sys.design.car,
+            amplitude: Vector3::from(b.amplitude_m),
+            rotation: Vector3::from(b.rotation_amplitude_deg).map(f64::to_radians),
+            frequency: b.frequency_hz,
+        }),
+    }
+}
+
+fn angle_deg(a: &Isometry3<f64>, b: &Isometry3<f64>) -> ([f64; 3], [f64; 3], f64, f64) {
+    let dp = b.translation.vector - a.translation.vector;
+    let dr = (a.rotation.inverse() * b.rotation)
+        .scaled_axis()
+        .map(f64::to_degrees);
+    ([dp.x, dp.y, dp.z], [dr.x, dr.y, dr.z], dp.norm(), dr.norm())
+}
+
+/// Runs a scenario; `progress` is told the simulated fraction done now and then.
+pub fn simulate(
+    sys: &System,
+    opts: &RunOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Run, SuspensionError> {
+    let scn = &sys.scenario;
+    let model = &sys.model;
+    let h = 1.0 / scn.control.rate_hz;
+    let steps = (opts.duration / h).round().max(1.0) as usize;
+    let wind = wind_field(sys, opts.duration, opts.seed);
+    let drive = drive_of(sys);
+    let locked = opts.controller == ControllerKind::None;
+    let mut state = match &drive {
+        Drive::Suspended => {
+            let hold = if locked {
+                Hold::Locked(sys.nominal_lengths)
+            } else {
+                Hold::Ring2(sys.target)
+            };
+            let eq = equilibrium(
+                model,
+                &sys.design.car,
+                &sys.design.platform,
+                &hold,
+                &wind.mean(),
+            )?;
+            State {
+                car: crate::body::BodyState::at_rest(&eq.car),
+                platform: crate::body::BodyState::at_rest(&eq.platform),
+                work: 0.0,
+            }
+        }
+        Drive::Prescribed(m) => {
+            if locked {
+                return Err(SuspensionError::Layout {
+                    field: "base_motion".into(),
+                    why: "a prescribed car motion needs an active controller (not `none`)".into(),
+                });
+            }
+            State {
+                car: m.at(0.0).state,
+                platform: crate::body::BodyState::at_rest(
+                    &model.platform_pose_for_ring2(&sys.target),
+                ),
+                work: 0.0,
+            }
+        }
+    };
+    let sensor_spec = &scn.sensor;
+    let mut sensor = BaseSensor::new(
+        sensor_spec.rate_hz,
+        sensor_spec.latency_s,
+        sensor_spec.position_noise_m,
+        sensor_spec.orientation_noise_deg.to_radians(),
+        opts.seed,
+    );
+    let car0 = state.car.pose();
+    let past: Vec<PoseSample> = (0..=scn.control.prediction_window)
+        .rev()
+        .map(|k| PoseSample {
+            time: -(k as f64) * sensor.period() - sensor_spec.latency_s,
+            pose: car0,
+        })
+        .collect();
+    let sig_p = sensor_spec.position_noise_m.max(1e-6);
+    let sig_r = sensor_spec.orientation_noise_deg.to_radians().max(1e-8);
+    let q = scn.control.kalman_jerk_psd;
+    let settings = EstimatorSettings {
+        window: scn.control.prediction_window,
+        lead: scn.control.prediction_lead_s,
+        jerk_psd: [q, q * (sig_r / sig_p).powi(2)],
+        noise_var: [sig_p * sig_p, sig_r * sig_r],
+    };
+    let gains = ServoGains {
+        kp: scn.actuator.kp,
+        kd: scn.actuator.kd,
+        max_force: scn.actuator.max_force,
+    };
+    let mut controller = Controller::new(
+        opts.controller,
+        gains,
+        sys.design.leg_forces,
+        sys.nominal_lengths,
+        model.geometry.clone(),
+        model.mount,
+        sys.target,
+        settings,
+        &past,
+    );
+    let design_car = sys.design.car;
+    let out_every = ((scn.control.rate_hz / scn.simulation.output_rate_hz).round() as usize).max(1);
+    let mut records = Vec::with_capacity(steps / out_every + 2);
+    let (mut base_p, mut base_r, mut plat_p, mut plat_r) = (
+        RmsPeak::default(),
+        RmsPeak::default(),
+        RmsPeak::default(),
+        RmsPeak::default(),
+    );
+    let mut min_tension = f64::INFINITY;
+    let mut slack_events = 0;
+    let mut taut: Vec<bool> = vec![true; model.cables.len()];
+    let mut stroke: f64 = 0.0;
+    let mut max_force: f64 = 0.0;
+    let mut drift: f64 = 0.0;
+    let energy_applies = matches!(drive, Drive::Suspended);
+    let e0 = mechanical_energy(model, &state)
+        .map(|(k, p)| k + p)
+        .unwrap_or(0.0);
+    let mut worst_residual: f64 = 0.0;
+    let mut energy_scale: f64 = 0.0;
+    let report_every = (steps / 100).max(1);
+    for k in 0..steps {
+        let t = k as f64 * h;
+        let car_pose = state.car.pose();
+        sensor.sample(t, &car_pose);
+        while let Some(s) = sensor.deliver(t) {
+            controller.measure(s);
+        }
+        let (cs, ps) = (state.car.snapshot(), state.platform.snapshot());
+        let lengths: [f64; 6] = std::array::from_fn(|i| {
+            (ps.point(&model.legs[i].platform) - cs.point(&model.legs[i].base)).norm()
+        });
+        let enc: [f64; 6] =
+            std::array::from_fn(|i| encoder(lengths[i], sensor_spec.encoder_resolution_m));
+        let act = controller.command(t, &enc, h);
+        let (next, rep) = step(model, &state, t, h, &act, &wind, &drive)?;
+        state = next;
+        drift = drift.max(rep.length_drift);
+        let tn = t + h;
+        let (cs, ps) = (state.car.snapshot(), state.platform.snapshot());
+        let mut tmin = f64::INFINITY;
+        for (i, c) in model.cables.iter().enumerate() {
+            let tension = c.state(&cs).tension;
+            tmin = tmin.min(tension);
+            let now_taut = tension > 0.0;
+            if taut[i] && !now_taut {
+                slack_events += 1;
+            }
+            taut[i] = now_taut;
+        }
+        min_tension = min_tension.min(tmin);
+        let lengths: [f64; 6] = std::array::from_fn(|i| {
+            (ps.point(&model.legs[i].platform) - cs.point(&model.legs[i].base)).norm()
+        });
+        for i in 0..6 {
+            stroke = stroke.max((lengths[i] - sys.nominal_lengths[i]).abs());
+            max_force = max_force.max(rep.leg_forces[i].abs());
+        }
+        let car_pose = state.car.pose();
+        let ring2 = model.ring2_pose(&state.platform.pose());
+        let (bo, br, bp, bang) = angle_deg(&design_car, &car_pose);
+        let (po, pr, pp, pang) = angle_deg(&sys.target, &ring2);
+        if tn >= opts.settle - 1e-9 {
+            base_p.add(bp);
+            base_r.add(bang);
+            plat_p.add(pp);
+            plat_r.add(pang);
+        }
+        if energy_applies && ((k + 1) % scn.simulation.energy_every == 0 || k + 1 == steps) {
+            if let Some((kin, pot)) = mechanical_energy(model, &state) {
+                let e = kin + pot;
+                worst_residual = worst_residual.max((e - e0 - state.work).abs());
+                energy_scale = energy_scale
+                    .max(kin)
+                    .max((e - e0).abs())
+                    .max(state.work.abs());
+            }
+        }
+        if (k + 1) % out_every == 0 {
+            let wv = wind.velocity(tn);
+            records.push(Record {
+                time: tn,
+                base_offset: bo,
+                base_rotation_deg: br,
+                platform_error: po,
+                platform_rotation_error_deg: pr,
+                lengths,
+                forces: rep.leg_forces,
+                min_tension: tmin,
+                wind: [wv.x, wv.y, wv.z],
+            });
+        }
+        if (k + 1) % report_every == 0 {
+            progress((k + 1) as f64 / steps as f64);
+        }
+    }
+    let platform = PlatformMetrics {
+        rms_position_error_m: plat_p.rms(),
+        rms_orientation_error_deg: plat_r.rms(),
+        peak_position_error_m: plat_p.peak(),
+        peak_orientation_error_deg: plat_r.peak(),
+    };
+    let summary = Summary {
+        controller: opts.controller.name().to_string(),
+        duration_s: steps as f64 * h,
+        base: BaseMetrics {
+            rms_position_m: base_p.rms(),
+            rms_orientation_deg: base_r.rms(),
+            peak_position_m: base_p.peak(),
+            peak_orientation_deg: base_r.peak(),
+        },
+        meets_spec: Summary::within_spec(&platform),
+        platform,
+        min_cable_tension_n: min_tension,
+        slack_events,
+        max_leg_stroke_used_m: stroke,
+        max_leg_force_n: max_force,
+        force_saturation_steps: controller.saturated_steps(),
+        lowest_natural_frequency_hz: sys.modes.frequencies[0],
+        energy_drift_relative: if energy_applies && energy_scale > 0.0 {
+            Some(worst_residual / energy_scale)
+        } else if energy_applies {
+            Some(0.0)
+        } else {
+            None
+        },
+        max_constraint_drift_m: drift,
+        seed: opts.seed,
+        step_s: h,
+    };
+    Ok(Run { summary, records })
+}
