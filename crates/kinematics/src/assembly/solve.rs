@@ -1,0 +1,153 @@
+//! `solve_all`: track the 40 paths, retry with a new `γ` if needed, classify, polish.
+
+use super::classify::Study;
+use super::error::AssemblyError;
+use super::gamma::gamma;
+use super::options::AllOptions;
+use super::path::ParameterPath;
+use super::polish::{condition_number, polish};
+use super::scaling::Scaled;
+use super::solution::{AllSolutions, AssemblyMode};
+use super::start::{StartSystem, GENERIC_SOLUTION_COUNT};
+use super::study::{Params, Point};
+use super::tracker::{track, PathEnd};
+use nalgebra::{Isometry3, Vector3};
+use rayon::prelude::*;
+
+/// Two endpoints closer than this, relative to `1 + |x|` in patch coordinates, are one
+/// solution.
+const SAME_ENDPOINT: f64 = 1e-8;
+
+/// Every assembly mode of a 6-6 platform with joints `base` (`a_i`, ring-1 frame),
+/// `platform` (`b_i`, ring-2 frame) and leg lengths `lengths`.
+///
+/// See the [module documentation](super) for the method. Errors name the offending
+/// input; a geometry whose modes form a continuum (collinear joints, duplicate legs) is
+/// refused rather than answered wrongly.
+///
+/// ```
+/// use nalgebra::{Isometry3, Vector3};
+/// use stewart_kinematics::assembly::{solve_all, AllOptions};
+///
+/// let base = [[0.9, 0.1, 0.0], [0.2, 0.8, 0.1], [-0.7, 0.5, 0.0],
+///             [-0.6, -0.6, -0.1], [0.1, -0.9, 0.0], [0.8, -0.3, 0.1]]
+///     .map(|p| Vector3::from(p));
+/// let platform = [[0.5, 0.2, 0.0], [-0.1, 0.5, 0.1], [-0.4, 0.1, 0.0],
+///                 [-0.3, -0.4, 0.0], [0.2, -0.5, -0.1], [0.4, -0.1, 0.0]]
+///     .map(|p| Vector3::from(p));
+/// let pose = Isometry3::new(Vector3::new(0.05, -0.02, 0.7), Vector3::new(0.1, -0.05, 0.2));
+/// let lengths = std::array::from_fn(|i| (pose * nalgebra::Point3::from(platform[i])
+///     - nalgebra::Point3::from(base[i])).norm());
+///
+/// let all = solve_all(&base, &platform, &lengths, &AllOptions::default()).unwrap();
+/// assert_eq!(all.finite_solutions, 40);
+/// assert!(all.real.iter().all(|m| m.residual <= 1e-12));
+/// let found = all.real.iter().any(|m| {
+///     (m.pose.translation.vector - pose.translation.vector).norm() < 1e-9
+///         && m.pose.rotation.angle_to(&pose.rotation) < 1e-9
+/// });
+/// assert!(found);
+/// ```
+pub fn solve_all(
+    base: &[Vector3<f64>; 6],
+    platform: &[Vector3<f64>; 6],
+    lengths: &[f64; 6],
+    opts: &AllOptions,
+) -> Result<AllSolutions, AssemblyError> {
+    opts.validate()?;
+    let scaled = Scaled::new(base, platform, lengths)?;
+    let target = Params::from_real(&scaled.base, &scaled.platform, &scaled.lengths);
+    let start = StartSystem::builtin();
+    let settings = opts.tracking;
+
+    let mut found: Vec<Point> = Vec::with_capacity(GENERIC_SOLUTION_COUNT);
+    let mut paths_failed = 0;
+    let mut paths_diverged = 0;
+    let mut attempts = 0;
+    while attempts < opts.max_attempts && found.len() < GENERIC_SOLUTION_COUNT {
+        let path = ParameterPath::new(&start.params, &target, gamma(opts.gamma_seed, attempts));
+        attempts += 1;
+        let run = |x: &Point| track(&path, &start.patch, x, &settings);
+        let ends: Vec<PathEnd> = if opts.parallel {
+            start.solutions.par_iter().map(run).collect()
+        } else {
+            start.solutions.iter().map(run).collect()
+        };
+        let mut clean = true;
+        let mut this_run: Vec<Point> = Vec::with_capacity(GENERIC_SOLUTION_COUNT);
+        paths_diverged = 0;
+        for end in ends {
+            match end {
+                PathEnd::Finite { x, .. } => {
+                    if is_new(&this_run, &x) {
+                        this_run.push(x);
+                    } else {
+                        clean = false;
+                    }
+                }
+                PathEnd::Diverged { .. } => paths_diverged += 1,
+                PathEnd::Failed { .. } => {
+                    paths_failed += 1;
+                    clean = false;
+                }
+            }
+        }
+        for x in this_run {
+            if is_new(&found, &x) {
+                found.push(x);
+            }
+        }
+        if clean {
+            break;
+        }
+    }
+
+    let mut real: Vec<AssemblyMode> = Vec::new();
+    let mut complex = Vec::new();
+    for x in &found {
+        let Some(study) = Study::from_point(&start.patch, x) else {
+            continue;
+        };
+        let mut is_real = false;
+        if study.relative_imaginary() <= opts.imaginary_tolerance {
+            let (q, t) = study.real_pose();
+            let guess = scaled.unscale(&q, &t);
+            let (pose, residual) = polish(base, platform, lengths, &guess);
+            if residual <= opts.residual_tolerance {
+                is_real = true;
+                if !real
+                    .iter()
+                    .any(|m| same_pose(&m.pose, &pose, scaled.scale, opts.duplicate_tolerance))
+                {
+                    let condition_number = condition_number(base, platform, lengths, &pose);
+                    real.push(AssemblyMode {
+                        pose,
+                        residual,
+                        condition_number,
+                    });
+                }
+            }
+        }
+        if !is_real && opts.include_complex {
+            complex.push(study.to_original(&scaled, base, platform, lengths));
+        }
+    }
+    Ok(AllSolutions {
+        real,
+        complex,
+        finite_solutions: found.len(),
+        paths_failed,
+        paths_diverged,
+        attempts,
+    })
+}
+
+fn is_new(known: &[Point], x: &Point) -> bool {
+    let tol = SAME_ENDPOINT * (1.0 + x.norm());
+    known.iter().all(|k| (k - x).norm() > tol)
+}
+
+fn same_pose(a: &Isometry3<f64>, b: &Isometry3<f64>, scale: f64, tol: f64) -> bool {
+    (a.translation.vector - b.translation.vector).norm() <= tol * scale
+        && a.rotation.angle_to(&b.rotation) <= tol
+}

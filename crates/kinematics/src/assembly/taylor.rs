@@ -1,0 +1,79 @@
+//! Taylor coefficients of a solution path `x(τ)` of `F(x; p₀ + σ δ) = 0`.
+//!
+//! Write `x(σ) = Σ x_k σ^k`. The equations are quadrics whose coefficients are linear in
+//! `σ`, so the order-`k` coefficient of `F(x(σ); p₀ + σδ)` is `J x_k + r_k`, with `J` the
+//! Jacobian at `x₀` and `r_k` a sum of products of lower-order coefficients (Cauchy
+//! products). Setting it to zero gives `x_k = −J⁻¹ r_k`: every order costs one solve with
+//! the factorization already at hand. For leg `i` (with `u = 2g + K e`, `F = u·u − λ e·e`):
+//!
+//! ```text
+//! u_k = 2 g_k + K e_k + δK e_{k−1}
+//! r_k = 2 u₀·(δK e_{k−1}) + Σ_{j=1}^{k−1} (u_j·u_{k−j} − λ₀ e_j·e_{k−j}) − δλ Σ_{j=0}^{k−1} e_j·e_{k−1−j}
+//! ```
+//!
+//! and for the Study quadric `r_k = Σ_{j=1}^{k−1} e_j·g_{k−j}`.
+
+use super::linalg::Lu;
+use super::study::{apply_k, dot, leg_u, Params, Patch, Point, Quat, ZERO};
+
+/// Number of Taylor coefficients computed, `x₀ … x₅`.
+pub const TERMS: usize = 6;
+
+/// The Taylor coefficients `x₀ … x₅` of the path through `x` at parameters `p`, moving
+/// along `delta`; `lu` factors the Jacobian at `x`.
+pub fn coefficients(
+    p: &Params,
+    delta: &Params,
+    patch: &Patch,
+    x: &Point,
+    lu: &Lu,
+) -> [Point; TERMS] {
+    let w = patch.e3_slopes();
+    let mut xs = [Point::zeros(); TERMS];
+    let mut e: [Quat; TERMS] = [[ZERO; 4]; TERMS];
+    let mut g: [Quat; TERMS] = [[ZERO; 4]; TERMS];
+    let mut u: [[Quat; TERMS]; 6] = [[[ZERO; 4]; TERMS]; 6];
+    xs[0] = *x;
+    (e[0], g[0]) = patch.expand(x);
+    for (i, ui) in u.iter_mut().enumerate() {
+        ui[0] = leg_u(p, i, &e[0], &g[0]);
+    }
+    for k in 1..TERMS {
+        let mut r = Point::zeros();
+        for j in 1..k {
+            r[0] += dot(&e[j], &g[k - j]);
+        }
+        let mut ee_inner = ZERO;
+        for j in 1..k {
+            ee_inner += dot(&e[j], &e[k - j]);
+        }
+        let mut ee_prev = ZERO;
+        for j in 0..k {
+            ee_prev += dot(&e[j], &e[k - 1 - j]);
+        }
+        let mut known = [[ZERO; 4]; 6];
+        for i in 0..6 {
+            let dke = apply_k(&delta.d[i], &delta.s[i], &e[k - 1]);
+            let mut uu = ZERO;
+            for j in 1..k {
+                uu += dot(&u[i][j], &u[i][k - j]);
+            }
+            r[1 + i] =
+                dot(&u[i][0], &dke) * 2.0 + uu - p.lambda[i] * ee_inner - delta.lambda[i] * ee_prev;
+            known[i] = dke;
+        }
+        let y = -lu.solve(&r);
+        xs[k] = y;
+        let mut e3 = ZERO;
+        for j in 0..7 {
+            e3 += w[j] * y[j];
+        }
+        e[k] = [y[0], y[1], y[2], e3];
+        g[k] = [y[3], y[4], y[5], y[6]];
+        for i in 0..6 {
+            let ke = apply_k(&p.d[i], &p.s[i], &e[k]);
+            u[i][k] = [0, 1, 2, 3].map(|m| g[k][m] * 2.0 + ke[m] + known[i][m]);
+        }
+    }
+    xs
+}

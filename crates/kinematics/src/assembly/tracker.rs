@@ -1,0 +1,191 @@
+//! Path tracking: a Taylor predictor and a Newton corrector with adaptive steps.
+//!
+//! At each accepted point the Taylor coefficients `x₀ … x₅` of the path in the complex
+//! homotopy parameter `τ` are computed exactly from the factorization already at hand
+//! (see [`super::taylor`]); the predictor evaluates the polynomial at the next `τ`. The
+//! step is chosen so that the first omitted term, estimated by the last one kept, stays
+//! below a tolerance, and it is halved whenever the corrector fails. The corrector runs at
+//! most three Newton iterations and must contract at every one of them.
+//!
+//! Everything is fixed-size: a step allocates nothing.
+
+use super::linalg::Lu;
+use super::path::ParameterPath;
+use super::study::{evaluate, residual, Params, Patch, Point};
+use super::taylor::{coefficients, TERMS};
+use num_complex::Complex64;
+
+/// Settings of the path tracker.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackSettings {
+    /// Predictor error aimed at by the step-size control, relative to `1 + |x|`.
+    pub predictor_tolerance: f64,
+    /// A Newton correction below this (relative to `1 + |x|`) ends the corrector.
+    pub corrector_tolerance: f64,
+    /// Largest allowed ratio of two successive Newton corrections.
+    pub max_contraction: f64,
+    /// Shortest step in `t` before the path is declared failed.
+    pub min_step: f64,
+    /// Longest step in `t`.
+    pub max_step: f64,
+    /// Largest number of steps (accepted or not) per path.
+    pub max_steps: usize,
+    /// A path whose `|x|` exceeds this is declared to go to infinity.
+    pub divergence_bound: f64,
+}
+
+impl Default for TrackSettings {
+    fn default() -> Self {
+        TrackSettings {
+            predictor_tolerance: 1e-5,
+            corrector_tolerance: 1e-9,
+            max_contraction: 0.125,
+            min_step: 1e-14,
+            max_step: 0.2,
+            max_steps: 4000,
+            divergence_bound: 1e8,
+        }
+    }
+}
+
+/// How a tracked path ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PathEnd {
+    /// The path reached `t = 0` and Newton converged there.
+    Finite {
+        /// The endpoint, refined at the target parameters.
+        x: Point,
+        /// Accepted steps.
+        steps: usize,
+    },
+    /// `|x|` grew past [`TrackSettings::divergence_bound`]: a solution at infinity.
+    Diverged {
+        /// Where `t` was when the path left the bound.
+        t: f64,
+    },
+    /// The step size fell below [`TrackSettings::min_step`], the step budget ran out, a
+    /// Jacobian was singular, or Newton did not converge at the end.
+    Failed {
+        /// Where `t` was when tracking stopped.
+        t: f64,
+    },
+}
+
+fn rel_norm(dx: &Point, x: &Point) -> f64 {
+    dx.norm() / (1.0 + x.norm())
+}
+
+/// `Σ c_k σ^k` by Horner's rule.
+fn horner(c: &[Point; TERMS], sigma: Complex64) -> Point {
+    let mut x = c[TERMS - 1];
+    for k in (0..TERMS - 1).rev() {
+        x = x * sigma + c[k];
+    }
+    x
+}
+
+/// Tracks one solution `x_start` of the start parameters (`t = 1`) to the target (`t = 0`).
+pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSettings) -> PathEnd {
+    let mut t = 1.0;
+    let mut x = *x_start;
+    let mut p = path.params_at(t);
+    let Some(mut lu) = Lu::factor(&evaluate(&p, patch, &x).1) else {
+        return PathEnd::Failed { t };
+    };
+    let mut h_limit = s.max_step;
+    let mut steps = 0;
+    let mut tries = 0;
+    while t > 0.0 {
+        let c = coefficients(&p, path.direction(), patch, &x, &lu);
+        let (tau0, dtau) = path.tau(t);
+        let last = c[TERMS - 1].norm();
+        let scale = 1.0 + x.norm();
+        let sigma = if last > 0.0 {
+            0.9 * (s.predictor_tolerance * scale / last).powf(1.0 / (TERMS - 1) as f64)
+        } else {
+            f64::INFINITY
+        };
+        let mut h = (sigma / dtau.norm()).min(h_limit);
+        loop {
+            tries += 1;
+            if tries > s.max_steps || h < s.min_step {
+                return PathEnd::Failed { t };
+            }
+            let t1 = if h >= t { 0.0 } else { t - h };
+            let x_pred = horner(&c, path.tau(t1).0 - tau0);
+            if let Some((x1, lu1, p1)) = correct(path, patch, &x_pred, t1, s) {
+                (t, x, lu, p) = (t1, x1, lu1, p1);
+                h_limit = (2.0 * h).min(s.max_step);
+                break;
+            }
+            h *= 0.5;
+        }
+        steps += 1;
+        if x.norm() > s.divergence_bound {
+            return PathEnd::Diverged { t };
+        }
+    }
+    match refine(path.target(), patch, &x, 8) {
+        Some(x) => PathEnd::Finite { x, steps },
+        None => PathEnd::Failed { t: 0.0 },
+    }
+}
+
+/// Newton's corrector at `t` from the predicted point. Returns the corrected point, the
+/// factorization of the last iteration's Jacobian and the parameters at `t`.
+fn correct(
+    path: &ParameterPath,
+    patch: &Patch,
+    x_pred: &Point,
+    t: f64,
+    s: &TrackSettings,
+) -> Option<(Point, Lu, Params)> {
+    let p = path.params_at(t);
+    let mut x = *x_pred;
+    let mut last = f64::INFINITY;
+    for _ in 0..3 {
+        let (f, jac) = evaluate(&p, patch, &x);
+        let lu = Lu::factor(&jac)?;
+        let dx = lu.solve(&f);
+        x -= dx;
+        let n = rel_norm(&dx, &x);
+        if !n.is_finite() || n > s.max_contraction * last {
+            return None;
+        }
+        if n <= s.corrector_tolerance {
+            return Some((x, lu, p));
+        }
+        last = n;
+    }
+    None
+}
+
+/// Newton's method at fixed parameters until the correction stops shrinking; `None` when
+/// it does not converge to a correction below `1e-9` (relative) within `max_iter`.
+pub fn refine(p: &Params, patch: &Patch, x0: &Point, max_iter: usize) -> Option<Point> {
+    let mut x = *x0;
+    let mut last = f64::INFINITY;
+    let mut converged = false;
+    for _ in 0..max_iter {
+        let (f, jac) = evaluate(p, patch, &x);
+        let dx = Lu::factor(&jac)?.solve(&f);
+        let n = rel_norm(&dx, &x);
+        if !n.is_finite() {
+            return None;
+        }
+        if n >= last {
+            break;
+        }
+        x -= dx;
+        converged = n <= 1e-9;
+        if n <= 1e-15 {
+            break;
+        }
+        last = n;
+    }
+    if converged && residual(p, patch, &x).iter().all(|f| f.is_finite()) {
+        Some(x)
+    } else {
+        None
+    }
+}
