@@ -12,7 +12,7 @@ use serde::Serialize;
 use std::hint::black_box;
 use std::time::Instant;
 use stewart_kinematics::{
-    builtin_cpr, fk, leg_lengths, sample, Isometry3, UnitQuaternion, Vector3,
+    assembly, builtin_cpr, fk, leg_lengths, sample, Geometry, Isometry3, UnitQuaternion, Vector3,
 };
 
 /// Arguments of `stewart bench`.
@@ -88,8 +88,41 @@ pub fn run(args: &BenchArgs) -> CliResult {
             "{failed} forward-kinematics solves failed during the benchmark"
         )));
     }
-    let fk_constraints_us = f64::NAN;
-    let fk_all_ms = f64::NAN;
+    let model = fk::ConstraintFk::new(&g).map_err(|e| CliError::compute(e.to_string()))?;
+    let fk_constraints_us = 1e-3
+        * time_per_item_zip(1, &lengths, &warm, |l, w| {
+            if model.solve(black_box(l), black_box(w), &opts).is_err() {
+                failed += 1;
+            }
+        });
+    if failed > 0 {
+        return Err(CliError::compute(format!(
+            "{failed} constraint-formulation solves failed during the benchmark"
+        )));
+    }
+    // Every assembly mode: timed on a generic geometry (the built-in robot's two equal
+    // rings are a special case with fewer than 40 finite solutions), the same seeded
+    // joints perturbed off the rings' symmetry.
+    let generic = generic_geometry(&g, &mut rng)?;
+    let all_opts = assembly::AllOptions::default();
+    let all_lengths: Vec<[f64; 6]> = poses
+        .iter()
+        .take(50)
+        .map(|p| leg_lengths(&generic, p))
+        .collect();
+    let fk_all_ms = 1e-6
+        * time_per_item(1, &all_lengths, |l| {
+            match assembly::solve_all(generic.base(), generic.platform(), black_box(l), &all_opts) {
+                Ok(s) if s.finite_solutions == 40 => {}
+                _ => failed += 1,
+            }
+        });
+    if failed > 0 {
+        return Err(CliError::compute(format!(
+            "{failed} of {} all-modes solves did not find 40 solutions",
+            all_lengths.len()
+        )));
+    }
     let out = BenchOutput {
         poses: args.poses,
         ik_ns,
@@ -112,6 +145,23 @@ pub fn run(args: &BenchArgs) -> CliResult {
         println!("fk all assembly modes   {:>10.3} ms", out.fk_all_ms);
     }
     Ok(())
+}
+
+/// The built-in robot's joints moved randomly by up to 10 % of the ring radius in every
+/// direction: a generic 6-6 geometry near it.
+fn generic_geometry(g: &Geometry, rng: &mut ChaCha8Rng) -> CliResult<Geometry> {
+    use rand::Rng;
+    let r = g.characteristic_length();
+    let mut jitter = |p: &Vector3<f64>| {
+        p + Vector3::new(
+            rng.random_range(-0.1..0.1),
+            rng.random_range(-0.1..0.1),
+            rng.random_range(-0.1..0.1),
+        ) * r
+    };
+    let base = g.base().map(|p| jitter(&p));
+    let platform = g.platform().map(|p| jitter(&p));
+    Geometry::new(base, platform, g.limits()).map_err(|e| CliError::compute(e.to_string()))
 }
 
 fn time_per_item<T>(reps: usize, items: &[T], mut f: impl FnMut(&T)) -> f64 {

@@ -7,7 +7,7 @@ use crate::output::{json_string, write_atomic};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use stewart_kinematics::{conditioning, fk, pose, Geometry, Isometry3};
+use stewart_kinematics::{assembly, conditioning, fk, pose, Geometry, Isometry3};
 
 /// Forward-kinematics formulation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
@@ -78,10 +78,22 @@ impl PoseJson {
     }
 }
 
+/// A complex (non-real) assembly mode: position and quaternion as `[re, im]` pairs.
+#[derive(Serialize)]
+pub struct ComplexJson {
+    position: [[f64; 2]; 3],
+    quaternion: [[f64; 2]; 4],
+    residual: f64,
+}
+
 #[derive(Serialize)]
 struct FkOutput {
     method: Method,
     solutions: Vec<PoseJson>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    finite_solutions: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    complex_solutions: Option<Vec<ComplexJson>>,
 }
 
 /// Runs `stewart fk`.
@@ -108,11 +120,7 @@ pub fn run(args: &FkArgs) -> CliResult {
         }
         None => g.home_pose(),
     };
-    let solutions = solve(&g, &lengths, &guess, args.method, args.complex)?;
-    let out = FkOutput {
-        method: args.method,
-        solutions,
-    };
+    let out = solve(&g, &lengths, &guess, args.method, args.complex)?;
     if args.json {
         print!("{}", json_string(&out)?);
     } else {
@@ -137,18 +145,52 @@ fn solve(
     lengths: &[f64; 6],
     guess: &Isometry3<f64>,
     method: Method,
-    _complex: bool,
-) -> CliResult<Vec<PoseJson>> {
+    complex: bool,
+) -> CliResult<FkOutput> {
     let opts = fk::NewtonOptions::default();
+    let one = |s: fk::FkSolution| FkOutput {
+        method,
+        solutions: vec![PoseJson::new(g, &s.pose, s.residual, s.iterations)],
+        finite_solutions: None,
+        complex_solutions: None,
+    };
+    let fail = |e: fk::FkError| CliError::compute(format!("forward kinematics ({method:?}): {e}"));
     match method {
-        Method::Newton => {
-            let s = fk::newton(g, lengths, guess, &opts)
-                .map_err(|e| CliError::compute(format!("forward kinematics (newton): {e}")))?;
-            Ok(vec![PoseJson::new(g, &s.pose, s.residual, s.iterations)])
+        Method::Newton => fk::newton(g, lengths, guess, &opts).map(one).map_err(fail),
+        Method::Constraints => fk::constraints(g, lengths, guess, &opts)
+            .map(one)
+            .map_err(fail),
+        Method::All => {
+            let o = assembly::AllOptions {
+                include_complex: complex,
+                ..Default::default()
+            };
+            let all = assembly::solve_all(g.base(), g.platform(), lengths, &o)
+                .map_err(|e| CliError::compute(format!("forward kinematics (all): {e}")))?;
+            let pair = |c: num_complex::Complex64| [c.re, c.im];
+            Ok(FkOutput {
+                method,
+                solutions: all
+                    .real
+                    .iter()
+                    .map(|m| PoseJson::new(g, &m.pose, m.residual, 0))
+                    .collect(),
+                finite_solutions: Some(all.finite_solutions),
+                complex_solutions: complex.then(|| {
+                    all.complex
+                        .iter()
+                        .map(|c| {
+                            let t = c.translation();
+                            ComplexJson {
+                                position: t.map(pair),
+                                quaternion: c.e.map(pair),
+                                residual: c.residual,
+                            }
+                        })
+                        .collect()
+                }),
+            })
         }
-        Method::Constraints | Method::All => Err(CliError::compute(format!(
-            "--method {method:?} is not available in this build"
-        ))),
     }
 }
 
@@ -234,13 +276,14 @@ fn run_batch(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
     let opts = fk::NewtonOptions::default();
     let mut results: Vec<Result<fk::FkSolution, fk::FkError>> = Vec::with_capacity(rows.len());
     let home = g.home_pose();
+    let model = fk::ConstraintFk::new(g).map_err(|e| CliError::input(format!("geometry: {e}")))?;
     // Timed: the solving loop alone (warm start from the row's guess, else the last solution).
     let start = Instant::now();
     let mut last = home;
     for row in &rows {
         let guess = row.guess.unwrap_or(last);
         let r = match args.method {
-            Method::Newton => fk::newton(g, &row.lengths, &guess, &opts),
+            Method::Constraints => model.solve(&row.lengths, &guess, &opts),
             _ => fk::newton(g, &row.lengths, &guess, &opts),
         };
         if let Ok(s) = &r {

@@ -8,9 +8,11 @@
 //! Both find the assembly mode nearest their guess and agree to rounding;
 //! [`crate::assembly`] finds them all.
 
+mod constraints;
 mod newton;
 mod solve6;
 
+pub use constraints::{constraints, ConstraintFk};
 pub use newton::{newton, FkError, FkSolution, NewtonOptions};
 
 pub(crate) fn check_lengths(lengths: &[f64; 6]) -> Result<(), FkError> {

@@ -35,7 +35,7 @@ pub struct FkSolution {
 }
 
 /// Why forward kinematics gave no answer. Never a silent wrong pose.
-#[derive(Clone, Copy, Debug, Error, PartialEq)]
+#[derive(Clone, Debug, Error, PartialEq)]
 pub enum FkError {
     /// A requested leg length is not a finite positive number.
     #[error("leg length l{} = {value} must be a finite number > 0", index + 1)]
@@ -56,6 +56,9 @@ pub enum FkError {
         /// Leg-length residual reached, m.
         residual: f64,
     },
+    /// The constraint formulation refused its input (message of the multibody model).
+    #[error("constraint formulation: {0}")]
+    Constraints(String),
     /// The iteration limit was reached, or no step reduced the residual (the lengths are
     /// probably unreachable).
     #[error("no convergence after {iterations} iterations (residual {residual:.3e} m); the lengths may be unreachable")]

@@ -1,0 +1,234 @@
+//! The binary's kinematics commands and its handling of bad input.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use std::io::Write;
+
+fn stewart() -> Command {
+    Command::cargo_bin("stewart").unwrap()
+}
+
+fn json(out: &[u8]) -> serde_json::Value {
+    serde_json::from_slice(out).expect("stdout is one JSON document")
+}
+
+fn file(text: &str) -> tempfile::NamedTempFile {
+    let mut f = tempfile::Builder::new().suffix(".toml").tempfile().unwrap();
+    f.write_all(text.as_bytes()).unwrap();
+    f
+}
+
+const SYMMETRIC: &str = r#"
+[rings]
+base_radius = 0.5
+platform_radius = 0.3
+base_half_angle_deg = 10.0
+platform_half_angle_deg = 25.0
+[actuators]
+min_length = 0.4
+max_length = 0.9
+"#;
+
+#[test]
+fn ik_of_a_level_pose_matches_the_closed_form() {
+    let g = file(SYMMETRIC);
+    let out = stewart()
+        .args([
+            "ik",
+            "--geometry",
+            g.path().to_str().unwrap(),
+            "--pose",
+            "0,0,0.6,0,0,0",
+            "--json",
+        ])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v = json(&out);
+    let expected = (0.25f64 + 0.09 - 0.3 * 25f64.to_radians().cos() + 0.36).sqrt();
+    for l in v["lengths"].as_array().unwrap() {
+        assert!((l.as_f64().unwrap() - expected).abs() < 1e-14);
+    }
+    assert_eq!(v["within_limits"], true);
+}
+
+#[test]
+fn ik_then_fk_round_trip_through_the_binary_for_every_method() {
+    let out = stewart()
+        .args(["ik", "--pose", "0.02,-0.01,0.64,3,-2,7", "--json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let lengths: Vec<String> = json(&out)["lengths"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| format!("{:.17}", l.as_f64().unwrap()))
+        .collect();
+    let lengths = lengths.join(",");
+    for method in ["newton", "constraints", "all"] {
+        let out = stewart()
+            .args(["fk", "--lengths", &lengths, "--method", method, "--json"])
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        let v = json(&out);
+        assert_eq!(v["method"], method);
+        let sols = v["solutions"].as_array().unwrap();
+        let hit = sols.iter().any(|s| {
+            let p = s["position"].as_array().unwrap();
+            let d = [0.02, -0.01, 0.64]
+                .iter()
+                .zip(p)
+                .map(|(a, b)| (a - b.as_f64().unwrap()).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            d < 1e-9 && s["residual"].as_f64().unwrap() <= 1e-12
+        });
+        assert!(hit, "{method}: generating pose not found in {v}");
+        let q = sols[0]["quaternion"].as_array().unwrap();
+        assert!(q[0].as_f64().unwrap() >= 0.0);
+    }
+}
+
+#[test]
+fn batch_solves_rows_and_reports_time_and_failures() {
+    let mut csv = tempfile::Builder::new().suffix(".csv").tempfile().unwrap();
+    writeln!(csv, "l1,l2,l3,l4,l5,l6").unwrap();
+    writeln!(csv, "0.65,0.66,0.64,0.67,0.65,0.66").unwrap();
+    writeln!(csv, "0.651,0.66,0.641,0.67,0.65,0.662").unwrap();
+    writeln!(csv, "0.65,0.66,0.64,0.67,0.65,3.0").unwrap();
+    let out = stewart()
+        .args(["fk", "--batch", csv.path().to_str().unwrap(), "--json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v = json(&out);
+    assert_eq!(v["rows"], 3);
+    assert_eq!(v["solved"], 2);
+    assert_eq!(v["failures"][0]["line"], 4);
+    assert!(v["solve_ns_per_item"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn bad_input_gives_one_error_line_and_exit_code_2() {
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec!["ik".into(), "--pose".into(), "0,0,0.6,0,0".into()],
+            "expected 6",
+        ),
+        (
+            vec!["ik".into(), "--pose".into(), "0,0,nan,0,0,0".into()],
+            "finite",
+        ),
+        (
+            vec![
+                "fk".into(),
+                "--lengths".into(),
+                "0.6,0.6,-0.6,0.6,0.6,0.6".into(),
+            ],
+            "l3",
+        ),
+        (
+            vec![
+                "fk".into(),
+                "--lengths".into(),
+                "0.6,0.6,x,0.6,0.6,0.6".into(),
+            ],
+            "not a number",
+        ),
+        (
+            vec![
+                "fk".into(),
+                "--lengths".into(),
+                "0.6,0.6,0.6,0.6,0.6,0.6".into(),
+                "--method".into(),
+                "magic".into(),
+            ],
+            "magic",
+        ),
+        (
+            vec![
+                "ik".into(),
+                "--geometry".into(),
+                "/nonexistent/g.toml".into(),
+                "--pose".into(),
+                "0,0,0.6,0,0,0".into(),
+            ],
+            "cannot read",
+        ),
+        (vec!["frobnicate".into()], "frobnicate"),
+    ];
+    for (args, needle) in cases {
+        let a = stewart().args(&args).assert().code(2);
+        let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && err.contains(needle),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("panicked"));
+    }
+}
+
+#[test]
+fn bad_geometry_files_name_the_file_and_field() {
+    let cases = [
+        ("[joints]\nbase = [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[2,1,0]]\nplatform = [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[2,1,0],[3,3,0]]\n", "joints.base has 5 joints"),
+        ("[rings]\nbase_radius = -0.5\nplatform_radius = 0.3\nbase_half_angle_deg = 10\nplatform_half_angle_deg = 20\n", "rings.base_radius = -0.5"),
+        ("[rings]\nbase_radius = 0.5\nplatform_radius = 0.3\nbase_half_angle_deg = 10\nplatform_half_angle_deg = 20\n[actuators]\nmin_length = 0.9\nmax_length = 0.4\n", "max_length = 0.4"),
+        ("[rings]\nbase_radius = 0.5\nplatform_radius = 0.3\nbase_half_angle_deg = 10\nplatform_half_angle = 20\n", "platform_half_angle"),
+        ("[rings\nbase_radius = 0.5", "line 1"),
+        ("[joints]\nbase = [[0,0,0],[0,0,0],[0,1,0],[1,1,0],[2,1,0],[3,1,0]]\nplatform = [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[2,1,0],[3,3,0]]\n", "coincide"),
+    ];
+    for (text, needle) in cases {
+        let g = file(text);
+        let path = g.path().to_str().unwrap().to_string();
+        let a = stewart()
+            .args(["ik", "--geometry", &path, "--pose", "0,0,0.6,0,0,0"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(needle))
+            .stderr(predicate::str::contains(path.as_str()));
+        let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+}
+
+#[test]
+fn unreachable_lengths_exit_with_code_1() {
+    stewart()
+        .args(["fk", "--lengths", "0.6,0.6,0.6,0.6,0.6,3"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::starts_with("error: "));
+}
+
+#[test]
+fn bench_prints_the_contract_keys() {
+    let out = stewart()
+        .args(["bench", "--poses", "20", "--json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v = json(&out);
+    for k in [
+        "ik_ns",
+        "fk_newton_warm_ns",
+        "fk_newton_cold_ns",
+        "fk_constraints_us",
+        "fk_all_ms",
+    ] {
+        assert!(v[k].as_f64().unwrap() > 0.0, "{k}");
+    }
+}
