@@ -336,3 +336,25 @@ fn bad_input_is_an_error_not_a_panic() {
     let zero_axes = [Vector3::zeros(); 6];
     assert!(CprModel::with_universal_axes(&base, &platform, &zero_axes).is_err());
 }
+
+/// The block-eliminated determinant equals the dense LU determinant of `φ_q`, sign
+/// included.
+#[test]
+fn fast_determinant_equals_dense_determinant() {
+    let model = model();
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    for _ in 0..20 {
+        let q = random_q(&mut rng, &model);
+        let dense = model.singularity(&q).determinant;
+        let fast = model.determinant(&q);
+        assert!(
+            (fast - dense).abs() <= 1e-10 * dense.abs(),
+            "{fast} vs {dense}"
+        );
+    }
+    let singular = pose(0.0, 0.0, 0.5, 0.0, 0.0, std::f64::consts::FRAC_PI_2);
+    let regular = pose(0.0, 0.0, 0.5, 0.0, 0.0, 0.0);
+    let ratio = model.determinant(&model.initial_q(&singular).unwrap())
+        / model.determinant(&model.initial_q(&regular).unwrap());
+    assert!(ratio.abs() < 1e-12, "{ratio}");
+}

@@ -17,6 +17,7 @@
 
 mod equations;
 mod model;
+mod schur;
 mod singularity;
 mod solve;
 mod system;

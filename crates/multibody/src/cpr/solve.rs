@@ -13,7 +13,8 @@
 //! Δx_k = −z_k − Y_k F_k Δy
 //! ```
 //!
-//! a 7×7 Schur system: six 7×7 and one 7×7 LU factorizations per step, all on the stack.
+//! a 7×7 Schur system. `D_k = [[I, 0], [P_k, Q_k]]` (the joint rows fix the leg origin),
+//! so each leg costs one 4×4 inverse; with one 7×7 LU per step, all on the stack.
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3};
 
@@ -22,6 +23,7 @@ use crate::euler::{from_unit_quaternion, to_unit_quaternion};
 
 use super::equations::{leg_equations, ring_normalization, LegEquations, Ring, N, RING};
 use super::model::CprModel;
+use super::schur::eliminate_leg;
 
 /// Options of [`CprModel::solve`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -234,20 +236,14 @@ fn step(
     let mut schur = SMatrix::<f64, 7, 7>::zeros();
     let mut rhs = SVector::<f64, 7>::zeros();
     for (k, leg) in legs.iter().enumerate() {
-        let mut columns = SMatrix::<f64, 7, 3>::zeros();
-        columns.set_column(0, &leg.own);
-        columns[(5, 1)] = 1.0;
-        columns[(6, 2)] = 1.0;
-        let solved = leg
-            .d_leg
-            .lu()
-            .solve(&columns)
-            .filter(|m| m.iter().all(|v| v.is_finite()))
-            .ok_or_else(|| singular("leg block of phi_q"))?;
-        z[k] = solved.column(0).into_owned();
-        y[k] = solved.fixed_columns::<2>(1).into_owned();
-        let cy = leg.c_leg * y[k];
-        schur.set_row(k, &(leg.c_ring - cy * leg.d_ring));
+        let elim = eliminate_leg(leg).ok_or_else(|| singular("leg block of phi_q"))?;
+        let own_r = leg.own.fixed_rows::<3>(0);
+        let p_block = leg.d_leg.fixed_view::<4, 3>(3, 0);
+        let own_p = elim.q_inv * (leg.own.fixed_rows::<4>(3) - p_block * own_r);
+        z[k].fixed_rows_mut::<3>(0).copy_from(&own_r);
+        z[k].fixed_rows_mut::<4>(3).copy_from(&own_p);
+        y[k] = elim.y;
+        schur.set_row(k, &elim.schur_row);
         rhs[k] = -leg.driver + (leg.c_leg * z[k])[0];
     }
     schur.set_row(6, ring_row);
