@@ -35,12 +35,19 @@ pub enum ClimbError {
 impl ClimbError {
     /// A number outside its range.
     pub fn param(field: impl Into<String>, value: f64, requirement: impl Into<String>) -> Self {
-        ClimbError::InvalidParameter { field: field.into(), value, requirement: requirement.into() }
+        ClimbError::InvalidParameter {
+            field: field.into(),
+            value,
+            requirement: requirement.into(),
+        }
     }
 
     /// A non-numeric problem with a field.
     pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
-        ClimbError::Invalid { field: field.into(), message: message.into() }
+        ClimbError::Invalid {
+            field: field.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -79,6 +86,10 @@ pub(crate) fn in_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<f64,
     if (lo..=hi).contains(&value) {
         Ok(value)
     } else {
-        Err(ClimbError::param(field, value, format!("must be in [{lo}, {hi}]")))
+        Err(ClimbError::param(
+            field,
+            value,
+            format!("must be in [{lo}, {hi}]"),
+        ))
     }
 }

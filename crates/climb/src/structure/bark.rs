@@ -20,12 +20,19 @@ pub struct Bark {
 impl Bark {
     /// A smooth surface (no roughness).
     pub fn smooth() -> Bark {
-        Bark { waves: [(Vector3::zeros(), 0.0, 0.0); BARK_WAVES] }
+        Bark {
+            waves: [(Vector3::zeros(), 0.0, 0.0); BARK_WAVES],
+        }
     }
 
     /// A random texture of RMS height `rms` (m) with wavelengths drawn in
     /// `[wavelength_min, wavelength_max]` (m) and random directions and phases.
-    pub fn random(rms: f64, wavelength_min: f64, wavelength_max: f64, rng: &mut ChaCha8Rng) -> Bark {
+    pub fn random(
+        rms: f64,
+        wavelength_min: f64,
+        wavelength_max: f64,
+        rng: &mut ChaCha8Rng,
+    ) -> Bark {
         // Each of N unit-amplitude sines has mean square 1/2: a = rms √(2/N).
         let amplitude = rms * (2.0 / BARK_WAVES as f64).sqrt();
         let mut waves = [(Vector3::zeros(), 0.0, 0.0); BARK_WAVES];
@@ -55,7 +62,10 @@ impl Bark {
     /// Height of the bark at point `p`, m (added to the radius).
     #[inline]
     pub fn height(&self, p: &Vector3<f64>) -> f64 {
-        self.waves.iter().map(|(k, phase, a)| a * (k.dot(p) + phase).sin()).sum()
+        self.waves
+            .iter()
+            .map(|(k, phase, a)| a * (k.dot(p) + phase).sin())
+            .sum()
     }
 
     /// Upper bound of `|height|`, m.
@@ -83,12 +93,18 @@ mod tests {
         let n = 200_000;
         for i in 0..n {
             let t = i as f64;
-            let p = Vector3::new((t * 0.618).sin() * 3.1, (t * 0.377).cos() * 2.9, t * 7.3e-5 * 50.0);
+            let p = Vector3::new(
+                (t * 0.618).sin() * 3.1,
+                (t * 0.377).cos() * 2.9,
+                t * 7.3e-5 * 50.0,
+            );
             sum2 += b.height(&p).powi(2);
         }
         let rms = (sum2 / n as f64).sqrt();
         assert!((rms - 0.003).abs() < 0.0003, "rms {rms}");
-        assert!(b.bound() >= 0.003 && b.bound() <= 0.003 * (2.0 * BARK_WAVES as f64).sqrt() + 1e-12);
+        assert!(
+            b.bound() >= 0.003 && b.bound() <= 0.003 * (2.0 * BARK_WAVES as f64).sqrt() + 1e-12
+        );
         assert_eq!(Bark::smooth().height(&Vector3::new(1.0, 2.0, 3.0)), 0.0);
     }
 }

@@ -18,7 +18,11 @@ impl Structure {
     pub fn straight(length: f64, radius: f64) -> Result<Structure, ClimbError> {
         positive("structure.length", length)?;
         positive("structure.radius", radius)?;
-        Structure::new(Centerline::Straight { length }, RadiusProfile::Constant(radius), Bark::smooth())
+        Structure::new(
+            Centerline::Straight { length },
+            RadiusProfile::Constant(radius),
+            Bark::smooth(),
+        )
     }
 
     /// A bent pipe: `lead_in` m straight up, an arc of `bend_radius` m through `angle_deg`
@@ -35,22 +39,40 @@ impl Structure {
         in_range("structure.angle_deg", angle_deg, 0.0, 180.0)?;
         non_negative("structure.lead_out", lead_out)?;
         positive("structure.radius", radius)?;
-        let c = Centerline::Elbow { lead_in, bend_radius, angle: angle_deg.to_radians(), lead_out };
+        let c = Centerline::Elbow {
+            lead_in,
+            bend_radius,
+            angle: angle_deg.to_radians(),
+            lead_out,
+        };
         Structure::new(c, RadiusProfile::Constant(radius), Bark::smooth())
     }
 
     /// A helical pipe around the vertical axis: helix radius, rise per turn and arc length (m).
     ///
     /// The coils must not touch: the pitch must exceed the tube diameter.
-    pub fn helix(helix_radius: f64, pitch: f64, length: f64, radius: f64) -> Result<Structure, ClimbError> {
+    pub fn helix(
+        helix_radius: f64,
+        pitch: f64,
+        length: f64,
+        radius: f64,
+    ) -> Result<Structure, ClimbError> {
         positive("structure.helix_radius", helix_radius)?;
         positive("structure.pitch", pitch)?;
         positive("structure.length", length)?;
         positive("structure.radius", radius)?;
         if pitch <= 2.0 * radius {
-            return Err(ClimbError::param("structure.pitch", pitch, "must exceed the tube diameter"));
+            return Err(ClimbError::param(
+                "structure.pitch",
+                pitch,
+                "must exceed the tube diameter",
+            ));
         }
-        let c = Centerline::Helix { radius: helix_radius, pitch, length };
+        let c = Centerline::Helix {
+            radius: helix_radius,
+            pitch,
+            length,
+        };
         Structure::new(c, RadiusProfile::Constant(radius), Bark::smooth())
     }
 
@@ -64,7 +86,10 @@ impl Structure {
         seed: u64,
     ) -> Result<Structure, ClimbError> {
         if points.len() < 2 {
-            return Err(ClimbError::invalid("structure.centerline", "needs at least 2 points"));
+            return Err(ClimbError::invalid(
+                "structure.centerline",
+                "needs at least 2 points",
+            ));
         }
         for (k, p) in points.iter().enumerate() {
             for (c, name) in p.iter().zip(["x", "y", "z"]) {
@@ -79,21 +104,30 @@ impl Structure {
                 ));
             }
         }
-        let spline = CubicSpline::through(points)
-            .ok_or_else(|| ClimbError::invalid("structure.centerline", "cannot build a spline through the points"))?;
+        let spline = CubicSpline::through(points).ok_or_else(|| {
+            ClimbError::invalid(
+                "structure.centerline",
+                "cannot build a spline through the points",
+            )
+        })?;
         let radius = match radii {
             [r] => RadiusProfile::Constant(positive("structure.radius", *r)?),
             rs if rs.len() == points.len() => {
                 for (k, r) in rs.iter().enumerate() {
                     positive(&format!("structure.radii[{k}]"), *r)?;
                 }
-                RadiusProfile::from_knots(spline.knots(), rs)
-                    .ok_or_else(|| ClimbError::invalid("structure.radii", "cannot interpolate the radii"))?
+                RadiusProfile::from_knots(spline.knots(), rs).ok_or_else(|| {
+                    ClimbError::invalid("structure.radii", "cannot interpolate the radii")
+                })?
             }
             rs => {
                 return Err(ClimbError::invalid(
                     "structure.radii",
-                    format!("has {} values for {} centerline points", rs.len(), points.len()),
+                    format!(
+                        "has {} values for {} centerline points",
+                        rs.len(),
+                        points.len()
+                    ),
                 ))
             }
         };
@@ -138,14 +172,16 @@ impl Structure {
         // Keep the bend radius at or above the requested minimum: the sum of the two sway
         // waves can bend tighter than either alone, so measure and scale the amplitude.
         let mut amp = p.sweep_amplitude;
-        let mut spline = build(amp).ok_or_else(|| ClimbError::invalid("structure", "degenerate palm centreline"))?;
+        let mut spline = build(amp)
+            .ok_or_else(|| ClimbError::invalid("structure", "degenerate palm centreline"))?;
         for _ in 0..60 {
             let bend = Centerline::Spline(spline.clone()).min_bend_radius(0.05);
             if bend >= p.min_bend_radius {
                 break;
             }
             amp *= 0.95 * (bend / p.min_bend_radius).max(0.5);
-            spline = build(amp).ok_or_else(|| ClimbError::invalid("structure", "degenerate palm centreline"))?;
+            spline = build(amp)
+                .ok_or_else(|| ClimbError::invalid("structure", "degenerate palm centreline"))?;
         }
         let slots = p.narrowings.max(1) as f64;
         let narrowings = (0..p.narrowings)
@@ -173,7 +209,12 @@ fn bark_from(rms: f64, seed: u64) -> Result<Bark, ClimbError> {
     if rms == 0.0 {
         return Ok(Bark::smooth());
     }
-    Ok(Bark::random(rms, 0.05, 0.15, &mut ChaCha8Rng::seed_from_u64(seed)))
+    Ok(Bark::random(
+        rms,
+        0.05,
+        0.15,
+        &mut ChaCha8Rng::seed_from_u64(seed),
+    ))
 }
 
 /// The shape of a palm trunk.
@@ -235,7 +276,12 @@ impl PalmParams {
         in_range("structure.lean_deg", self.lean_deg, 0.0, 80.0)?;
         finite("structure.lean_azimuth_deg", self.lean_azimuth_deg)?;
         in_range("structure.sweep_amplitude", self.sweep_amplitude, 0.0, 10.0)?;
-        in_range("structure.sweep_wavelength", self.sweep_wavelength, 0.5, 1000.0)?;
+        in_range(
+            "structure.sweep_wavelength",
+            self.sweep_wavelength,
+            0.5,
+            1000.0,
+        )?;
         positive("structure.min_bend_radius", self.min_bend_radius)?;
         if self.min_bend_radius <= self.diameter {
             return Err(ClimbError::param(
@@ -245,7 +291,11 @@ impl PalmParams {
             ));
         }
         if self.narrowings > 1000 {
-            return Err(ClimbError::param("structure.narrowings", self.narrowings as f64, "must be <= 1000"));
+            return Err(ClimbError::param(
+                "structure.narrowings",
+                self.narrowings as f64,
+                "must be <= 1000",
+            ));
         }
         in_range("structure.narrowing_depth", self.narrowing_depth, 0.0, 0.5)?;
         in_range("structure.roughness_rms", self.roughness_rms, 0.0, 0.05)?;
@@ -255,7 +305,13 @@ impl PalmParams {
     /// A random palm drawn uniformly from `ranges`, reproducible from `seed`.
     pub fn random(ranges: &PalmRanges, seed: u64) -> PalmParams {
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9E37_79B9_7F4A_7C15);
-        let mut pick = |(lo, hi): (f64, f64)| if hi > lo { rng.random_range(lo..=hi) } else { lo };
+        let mut pick = |(lo, hi): (f64, f64)| {
+            if hi > lo {
+                rng.random_range(lo..=hi)
+            } else {
+                lo
+            }
+        };
         let height = pick(ranges.height);
         let diameter = pick(ranges.diameter);
         let lean_deg = pick(ranges.lean_deg);
@@ -263,7 +319,8 @@ impl PalmParams {
         let sweep_wavelength = pick(ranges.sweep_wavelength);
         let min_bend_radius = pick(ranges.min_bend_radius);
         // Sway amplitude of a sine of this wavelength with exactly that bend radius: λ²/(4π² ρ).
-        let sweep_amplitude = sweep_wavelength.powi(2) / (4.0 * std::f64::consts::PI.powi(2) * min_bend_radius);
+        let sweep_amplitude =
+            sweep_wavelength.powi(2) / (4.0 * std::f64::consts::PI.powi(2) * min_bend_radius);
         let narrowing_depth = pick(ranges.narrowing_depth);
         let roughness_rms = pick(ranges.roughness_rms);
         let narrowings = pick((0.0, 6.0)).round() as usize;
@@ -330,9 +387,16 @@ mod tests {
         for seed in 0..20 {
             let p = PalmParams::random(&env, seed);
             let s = Structure::palm(&p).unwrap();
-            assert!(s.min_bend_radius() >= 4.0 * 0.999, "seed {seed}: bend {}", s.min_bend_radius());
+            assert!(
+                s.min_bend_radius() >= 4.0 * 0.999,
+                "seed {seed}: bend {}",
+                s.min_bend_radius()
+            );
             let (lo, hi) = s.radius_range();
-            assert!(lo >= 0.125 * 0.9 - 1e-9 && hi <= 0.25 * 1.1 + 1e-9, "seed {seed}: radii {lo} {hi}");
+            assert!(
+                lo >= 0.125 * 0.9 - 1e-9 && hi <= 0.25 * 1.1 + 1e-9,
+                "seed {seed}: radii {lo} {hi}"
+            );
             assert!(s.length() >= 12.0 && s.length() < 18.0 * 1.05);
         }
     }
@@ -344,7 +408,8 @@ mod tests {
         assert!(e.to_string().contains("structure.radii"), "{e}");
         let e = Structure::polyline(&pts, &[-0.1], 0.0, 0).unwrap_err();
         assert!(e.to_string().contains("structure.radius = -0.1"), "{e}");
-        let e = Structure::polyline(&[Vector3::zeros(), Vector3::zeros()], &[0.1], 0.0, 0).unwrap_err();
+        let e =
+            Structure::polyline(&[Vector3::zeros(), Vector3::zeros()], &[0.1], 0.0, 0).unwrap_err();
         assert!(e.to_string().contains("centerline[1]"), "{e}");
     }
 }

@@ -57,9 +57,12 @@ impl Centerline {
     pub fn param_end(&self) -> f64 {
         match self {
             Centerline::Straight { length } => *length,
-            Centerline::Elbow { lead_in, bend_radius, angle, lead_out } => {
-                lead_in + bend_radius * angle + lead_out
-            }
+            Centerline::Elbow {
+                lead_in,
+                bend_radius,
+                angle,
+                lead_out,
+            } => lead_in + bend_radius * angle + lead_out,
             Centerline::Helix { length, .. } => *length,
             Centerline::Spline(s) => s.param_end(),
         }
@@ -68,12 +71,17 @@ impl Centerline {
     /// Evaluates the curve at parameter `u` (any real number).
     pub fn eval(&self, u: f64) -> CurvePoint {
         match self {
-            Centerline::Straight { .. } => {
-                CurvePoint { p: Vector3::new(0.0, 0.0, u), d1: Vector3::z(), d2: Vector3::zeros() }
-            }
-            Centerline::Elbow { lead_in, bend_radius, angle, .. } => {
-                elbow(*lead_in, *bend_radius, *angle, u)
-            }
+            Centerline::Straight { .. } => CurvePoint {
+                p: Vector3::new(0.0, 0.0, u),
+                d1: Vector3::z(),
+                d2: Vector3::zeros(),
+            },
+            Centerline::Elbow {
+                lead_in,
+                bend_radius,
+                angle,
+                ..
+            } => elbow(*lead_in, *bend_radius, *angle, u),
             Centerline::Helix { radius, pitch, .. } => helix(*radius, *pitch, u),
             Centerline::Spline(s) => {
                 let (p, d1, d2) = s.eval(u);
@@ -144,7 +152,11 @@ impl Centerline {
 fn elbow(lead_in: f64, rho: f64, angle: f64, u: f64) -> CurvePoint {
     let arc_end = lead_in + rho * angle;
     if u <= lead_in {
-        return CurvePoint { p: Vector3::new(0.0, 0.0, u), d1: Vector3::z(), d2: Vector3::zeros() };
+        return CurvePoint {
+            p: Vector3::new(0.0, 0.0, u),
+            d1: Vector3::z(),
+            d2: Vector3::zeros(),
+        };
     }
     if u <= arc_end {
         let phi = (u - lead_in) / rho;
@@ -158,7 +170,11 @@ fn elbow(lead_in: f64, rho: f64, angle: f64, u: f64) -> CurvePoint {
     let (s, c) = angle.sin_cos();
     let end = Vector3::new(rho * (1.0 - c), 0.0, lead_in + rho * s);
     let t = Vector3::new(s, 0.0, c);
-    CurvePoint { p: end + t * (u - arc_end), d1: t, d2: Vector3::zeros() }
+    CurvePoint {
+        p: end + t * (u - arc_end),
+        d1: t,
+        d2: Vector3::zeros(),
+    }
 }
 
 fn helix(radius: f64, pitch: f64, u: f64) -> CurvePoint {
@@ -188,7 +204,10 @@ const GL8: [(f64, f64); 8] = [
 fn gl_length(s: &CubicSpline, a: f64, b: f64) -> f64 {
     let half = 0.5 * (b - a);
     let mid = 0.5 * (a + b);
-    GL8.iter().map(|&(x, w)| w * s.eval(mid + half * x).1.norm()).sum::<f64>() * half
+    GL8.iter()
+        .map(|&(x, w)| w * s.eval(mid + half * x).1.norm())
+        .sum::<f64>()
+        * half
 }
 
 fn spline_arc_length(s: &CubicSpline, u: f64) -> f64 {
@@ -222,7 +241,11 @@ mod tests {
     #[test]
     fn helix_is_unit_speed_with_closed_form_curvature() {
         let (a, pitch) = (0.5, 8.4);
-        let h = Centerline::Helix { radius: a, pitch, length: 15.0 };
+        let h = Centerline::Helix {
+            radius: a,
+            pitch,
+            length: 15.0,
+        };
         let b = pitch / std::f64::consts::TAU;
         for k in 0..20 {
             let u = 0.7 * k as f64;
@@ -240,7 +263,12 @@ mod tests {
 
     #[test]
     fn elbow_is_c1_with_the_bend_radius() {
-        let e = Centerline::Elbow { lead_in: 1.0, bend_radius: 4.0, angle: 0.5, lead_out: 2.0 };
+        let e = Centerline::Elbow {
+            lead_in: 1.0,
+            bend_radius: 4.0,
+            angle: 0.5,
+            lead_out: 2.0,
+        };
         assert!((e.param_end() - 5.0).abs() < 1e-15);
         assert!((e.curvature(2.0) - 0.25).abs() < 1e-14);
         assert_eq!(e.curvature(0.5), 0.0);
@@ -252,7 +280,10 @@ mod tests {
         }
         // End point of the arc from geometry: (R (1 - cos θ), 0, lead_in + R sin θ).
         let p = e.eval(3.0).p;
-        assert!((p - Vector3::new(4.0 * (1.0 - 0.5_f64.cos()), 0.0, 1.0 + 4.0 * 0.5_f64.sin())).norm() < 1e-14);
+        assert!(
+            (p - Vector3::new(4.0 * (1.0 - 0.5_f64.cos()), 0.0, 1.0 + 4.0 * 0.5_f64.sin())).norm()
+                < 1e-14
+        );
     }
 
     #[test]
@@ -267,7 +298,11 @@ mod tests {
             .collect();
         let c = Centerline::Spline(CubicSpline::through(&pts).unwrap());
         let exact = 5.0 * std::f64::consts::FRAC_PI_2;
-        assert!((c.length() - exact).abs() / exact < 1e-5, "length {}", c.length());
+        assert!(
+            (c.length() - exact).abs() / exact < 1e-5,
+            "length {}",
+            c.length()
+        );
         let u = c.param_at_arc_length(3.0);
         assert!((c.arc_length(u) - 3.0).abs() < 1e-12);
     }

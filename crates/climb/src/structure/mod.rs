@@ -52,14 +52,22 @@ impl Structure {
     ///
     /// Checks that the radius is positive and smaller than the smallest bend radius along the
     /// whole curve (otherwise the tube folds over itself and "the axis" is not defined).
-    pub fn new(centerline: Centerline, radius: RadiusProfile, bark: Bark) -> Result<Structure, ClimbError> {
+    pub fn new(
+        centerline: Centerline,
+        radius: RadiusProfile,
+        bark: Bark,
+    ) -> Result<Structure, ClimbError> {
         let end = centerline.param_end();
         if !(end.is_finite() && end > 0.0) {
             return Err(ClimbError::param("structure.length", end, "must be > 0"));
         }
         let (r_min, r_max) = radius.range(end);
         if !(r_min.is_finite() && r_min > 0.0) {
-            return Err(ClimbError::param("structure.radius", r_min, "must be > 0 everywhere"));
+            return Err(ClimbError::param(
+                "structure.radius",
+                r_min,
+                "must be > 0 everywhere",
+            ));
         }
         let bend = centerline.min_bend_radius(0.02);
         if r_max + bark.bound() >= bend {
@@ -70,7 +78,13 @@ impl Structure {
         }
         let slope = radius_slope(&radius, end);
         let length = centerline.length();
-        Ok(Structure { centerline, radius, bark, length, lipschitz: 1.0 + slope + bark.slope_bound() })
+        Ok(Structure {
+            centerline,
+            radius,
+            bark,
+            length,
+            lipschitz: 1.0 + slope + bark.slope_bound(),
+        })
     }
 
     /// Arc length of the centreline from its first point to its last, m.
@@ -118,11 +132,18 @@ impl Structure {
     pub fn frame_at(&self, u: f64) -> Isometry3<f64> {
         let c = self.centerline.eval(u);
         let z = c.d1.normalize();
-        let reference = if z.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+        let reference = if z.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
         let x = (reference - z * reference.dot(&z)).normalize();
         let y = z.cross(&x);
         let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
-        Isometry3::from_parts(Translation3::from(c.p), UnitQuaternion::from_rotation_matrix(&rot))
+        Isometry3::from_parts(
+            Translation3::from(c.p),
+            UnitQuaternion::from_rotation_matrix(&rot),
+        )
     }
 
     /// The nearest centreline point to `p`, by a safeguarded Newton iteration on
@@ -184,7 +205,13 @@ impl Structure {
     ///
     /// Sphere tracing on [`Structure::gap`] (steps divided by the gap's Lipschitz bound, so
     /// they never overshoot), finished by secant steps to 1e-10 m.
-    pub fn ray_cast(&self, origin: &Vector3<f64>, dir: &Vector3<f64>, max_range: f64, hint: f64) -> Option<f64> {
+    pub fn ray_cast(
+        &self,
+        origin: &Vector3<f64>,
+        dir: &Vector3<f64>,
+        max_range: f64,
+        hint: f64,
+    ) -> Option<f64> {
         let mut u = hint;
         let mut t = 0.0;
         let (mut f, u0) = self.gap(origin, u);
@@ -241,7 +268,10 @@ impl Structure {
 fn radius_slope(r: &RadiusProfile, end: f64) -> f64 {
     let n = ((end / 0.01).ceil() as usize).clamp(1, 10_000_000);
     let h = end / n as f64;
-    (0..n).map(|k| ((r.at(h * (k + 1) as f64) - r.at(h * k as f64)) / h).abs()).fold(0.0, f64::max) * 1.5
+    (0..n)
+        .map(|k| ((r.at(h * (k + 1) as f64) - r.at(h * k as f64)) / h).abs())
+        .fold(0.0, f64::max)
+        * 1.5
 }
 
 #[cfg(test)]
@@ -249,7 +279,12 @@ mod tests {
     use super::*;
 
     fn pipe(r: f64) -> Structure {
-        Structure::new(Centerline::Straight { length: 5.0 }, RadiusProfile::Constant(r), Bark::smooth()).unwrap()
+        Structure::new(
+            Centerline::Straight { length: 5.0 },
+            RadiusProfile::Constant(r),
+            Bark::smooth(),
+        )
+        .unwrap()
     }
 
     #[test]
@@ -268,14 +303,23 @@ mod tests {
         let t = s.ray_cast(&o, &d, 1.0, 1.0).unwrap();
         assert!((t - (0.5 - 0.03_f64.sqrt())).abs() < 1e-10, "t = {t}");
         // Missing rays and rays from inside.
-        assert!(s.ray_cast(&Vector3::new(0.5, 0.3, 1.0), &d, 2.0, 1.0).is_none());
-        assert!(s.ray_cast(&Vector3::new(0.05, 0.0, 1.0), &d, 2.0, 1.0).is_none());
+        assert!(s
+            .ray_cast(&Vector3::new(0.5, 0.3, 1.0), &d, 2.0, 1.0)
+            .is_none());
+        assert!(s
+            .ray_cast(&Vector3::new(0.05, 0.0, 1.0), &d, 2.0, 1.0)
+            .is_none());
         assert!(s.ray_cast(&o, &d, 0.2, 1.0).is_none());
     }
 
     #[test]
     fn elbow_projection_finds_the_arc_point() {
-        let e = Centerline::Elbow { lead_in: 1.0, bend_radius: 4.0, angle: 1.0, lead_out: 1.0 };
+        let e = Centerline::Elbow {
+            lead_in: 1.0,
+            bend_radius: 4.0,
+            angle: 1.0,
+            lead_out: 1.0,
+        };
         let s = Structure::new(e, RadiusProfile::Constant(0.2), Bark::smooth()).unwrap();
         // A point at distance 0.3 outside the bend (further from the bend centre (4, 0, 1)).
         let phi: f64 = 0.6;
@@ -291,15 +335,28 @@ mod tests {
 
     #[test]
     fn rejects_a_tube_folding_over_itself() {
-        let e = Centerline::Elbow { lead_in: 1.0, bend_radius: 0.3, angle: 1.0, lead_out: 1.0 };
+        let e = Centerline::Elbow {
+            lead_in: 1.0,
+            bend_radius: 0.3,
+            angle: 1.0,
+            lead_out: 1.0,
+        };
         assert!(Structure::new(e, RadiusProfile::Constant(0.35), Bark::smooth()).is_err());
-        assert!(Structure::new(Centerline::Straight { length: 2.0 }, RadiusProfile::Constant(-0.1), Bark::smooth())
-            .is_err());
+        assert!(Structure::new(
+            Centerline::Straight { length: 2.0 },
+            RadiusProfile::Constant(-0.1),
+            Bark::smooth()
+        )
+        .is_err());
     }
 
     #[test]
     fn frame_is_orthonormal_along_the_tangent() {
-        let h = Centerline::Helix { radius: 0.5, pitch: 8.4, length: 10.0 };
+        let h = Centerline::Helix {
+            radius: 0.5,
+            pitch: 8.4,
+            length: 10.0,
+        };
         let s = Structure::new(h, RadiusProfile::Constant(0.2), Bark::smooth()).unwrap();
         let f = s.frame_at(3.0);
         let z = f.rotation * Vector3::z();

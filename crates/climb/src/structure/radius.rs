@@ -45,7 +45,11 @@ impl RadiusProfile {
         match self {
             RadiusProfile::Constant(r) => *r,
             RadiusProfile::Knots(s) => s.eval(u.clamp(0.0, s.param_end())).0.x,
-            RadiusProfile::Palm { base, taper_per_m, narrowings } => {
+            RadiusProfile::Palm {
+                base,
+                taper_per_m,
+                narrowings,
+            } => {
                 let factor: f64 = narrowings
                     .iter()
                     .map(|n| {
@@ -61,9 +65,9 @@ impl RadiusProfile {
     /// Smallest and largest radius over `[0, end]`, sampled every centimetre.
     pub fn range(&self, end: f64) -> (f64, f64) {
         let n = ((end / 0.01).ceil() as usize).clamp(1, 10_000_000);
-        (0..=n).map(|k| self.at(end * k as f64 / n as f64)).fold((f64::INFINITY, 0.0), |(lo, hi), r| {
-            (lo.min(r), hi.max(r))
-        })
+        (0..=n)
+            .map(|k| self.at(end * k as f64 / n as f64))
+            .fold((f64::INFINITY, 0.0), |(lo, hi), r| (lo.min(r), hi.max(r)))
     }
 }
 
@@ -79,7 +83,11 @@ mod tests {
         let p = RadiusProfile::Palm {
             base: 0.2,
             taper_per_m: 0.001,
-            narrowings: vec![Narrowing { center: 5.0, depth: -0.1, width: 0.5 }],
+            narrowings: vec![Narrowing {
+                center: 5.0,
+                depth: -0.1,
+                width: 0.5,
+            }],
         };
         assert!((p.at(5.0) - 0.195 * 0.9).abs() < 1e-15);
         assert!((p.at(5.5) - 0.1945 * (1.0 - 0.1 * (-1.0_f64).exp())).abs() < 1e-15);

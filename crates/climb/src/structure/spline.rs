@@ -106,7 +106,11 @@ impl CubicSpline {
             let (p, d1, _) = self.eval_piece(last, end - self.knots[last]);
             return (p + d1 * (u - end), d1, Vector3::zeros());
         }
-        let k = self.knots.partition_point(|&x| x <= u).saturating_sub(1).min(self.pieces.len() - 1);
+        let k = self
+            .knots
+            .partition_point(|&x| x <= u)
+            .saturating_sub(1)
+            .min(self.pieces.len() - 1);
         self.eval_piece(k, u - self.knots[k])
     }
 
@@ -130,7 +134,9 @@ fn second_derivatives(knots: &[f64], points: &[Vector3<f64>]) -> Vec<Vector3<f64
     // Interior equations k = 1..n-2:
     // h_{k-1} M_{k-1} + 2 (h_{k-1} + h_k) M_k + h_k M_{k+1} = 6 (slope_k - slope_{k-1}).
     let h: Vec<f64> = knots.windows(2).map(|w| w[1] - w[0]).collect();
-    let slope: Vec<Vector3<f64>> = (0..n - 1).map(|k| (points[k + 1] - points[k]) / h[k]).collect();
+    let slope: Vec<Vector3<f64>> = (0..n - 1)
+        .map(|k| (points[k + 1] - points[k]) / h[k])
+        .collect();
     let mut diag = vec![0.0; n];
     let mut rhs = vec![Vector3::zeros(); n];
     for k in 1..n - 1 {
@@ -144,7 +150,11 @@ fn second_derivatives(knots: &[f64], points: &[Vector3<f64>]) -> Vec<Vector3<f64
         rhs[k] -= w * prev;
     }
     for k in (1..n - 1).rev() {
-        let upper = if k + 1 < n - 1 { h[k] * m[k + 1] } else { Vector3::zeros() };
+        let upper = if k + 1 < n - 1 {
+            h[k] * m[k + 1]
+        } else {
+            Vector3::zeros()
+        };
         m[k] = (rhs[k] - upper) / diag[k];
     }
     m
@@ -181,7 +191,9 @@ mod tests {
 
     #[test]
     fn reproduces_a_straight_line_exactly() {
-        let pts: Vec<Vector3<f64>> = (0..5).map(|k| Vector3::new(0.1, 0.2, 0.3) * k as f64).collect();
+        let pts: Vec<Vector3<f64>> = (0..5)
+            .map(|k| Vector3::new(0.1, 0.2, 0.3) * k as f64)
+            .collect();
         let s = CubicSpline::through(&pts).unwrap();
         let dir = Vector3::new(0.1, 0.2, 0.3).normalize();
         for i in 0..40 {
@@ -197,6 +209,8 @@ mod tests {
     fn rejects_degenerate_input() {
         assert!(CubicSpline::through(&[Vector3::zeros()]).is_none());
         assert!(CubicSpline::through(&[Vector3::zeros(), Vector3::zeros()]).is_none());
-        assert!(CubicSpline::through(&[Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 1.0)]).is_none());
+        assert!(
+            CubicSpline::through(&[Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 1.0)]).is_none()
+        );
     }
 }

@@ -1,0 +1,177 @@
+//! What a climb produces: the summary (the contract's keys), the command vectors, the
+//! per-step poses and the event log.
+
+use crate::correction::CorrectionMethod;
+use crate::rings::Ring;
+use nalgebra::Isometry3;
+
+/// Why a climb ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// The upper ring reached the top (within the top margin).
+    ReachedTop,
+    /// Back at the bottom after descending.
+    ReachedBottom,
+    /// The requested number of cycles was done.
+    CyclesDone,
+    /// A ring or a leg touched the surface.
+    Collision,
+    /// No step fitted within the actuator stroke in a whole semicycle.
+    StrokeLimit,
+    /// Every step planned in a semicycle was near-singular.
+    Singular,
+    /// The forward kinematics failed repeatedly.
+    FkFailure,
+    /// The rangers saw nothing for several steps in a row.
+    LostStructure,
+    /// The safety cap on the number of semicycles was reached.
+    MaxSemicycles,
+}
+
+impl StopReason {
+    /// The snake_case name used in `summary.json`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            StopReason::ReachedTop => "reached_top",
+            StopReason::ReachedBottom => "reached_bottom",
+            StopReason::CyclesDone => "cycles_done",
+            StopReason::Collision => "collision",
+            StopReason::StrokeLimit => "stroke_limit",
+            StopReason::Singular => "singular",
+            StopReason::FkFailure => "fk_failure",
+            StopReason::LostStructure => "lost_structure",
+            StopReason::MaxSemicycles => "max_semicycles",
+        }
+    }
+
+    /// Whether the climb ended as planned.
+    pub fn is_success(&self) -> bool {
+        matches!(
+            self,
+            StopReason::ReachedTop | StopReason::ReachedBottom | StopReason::CyclesDone
+        )
+    }
+}
+
+/// The figures of a climb.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// Whether the upper ring reached the top.
+    pub reached_top: bool,
+    /// Arc length of the structure's centreline, m.
+    pub structure_length_m: f64,
+    /// How far the upper ring advanced along the centreline, m.
+    pub climbed_length_m: f64,
+    /// Complete cycles (two semicycles each).
+    pub cycles: usize,
+    /// Semicycles (one ring moved while the other was clamped).
+    pub semicycles: usize,
+    /// Duration from the actuator limits and clamp times, s.
+    pub duration_s: f64,
+    /// `climbed_length_m` per minute of `duration_s`.
+    pub mean_speed_m_per_min: f64,
+    /// Largest distance of a ring's centre from the true axis after a step, m.
+    pub max_centering_error_m: f64,
+    /// RMS of that distance over all steps, m.
+    pub rms_centering_error_m: f64,
+    /// Smallest clearance between a ring's inner face and the surface along the whole
+    /// motion, m (to the bark's outer envelope).
+    pub min_clearance_m: f64,
+    /// Commanded or achieved actuator lengths outside the limits.
+    pub stroke_violations: usize,
+    /// Planned poses refused as near-singular.
+    pub singular_configurations: usize,
+    /// Forward-kinematics failures on encoder readings.
+    pub fk_failures: usize,
+    /// Worst dimensionless Jacobian condition number of the executed poses.
+    pub max_condition_number: f64,
+    /// Why the climb ended.
+    pub stop_reason: StopReason,
+    /// Steps executed.
+    pub steps: usize,
+    /// Smallest clearance between an actuator body and the surface, m.
+    pub min_leg_clearance_m: f64,
+    /// Largest angle between a ring's axis and the structure's tangent after a step, degrees.
+    pub max_tilt_deg: f64,
+    /// Largest centring error of a ring when it clamped, m.
+    pub max_clamp_centering_error_m: f64,
+    /// Ranger readings without an echo.
+    pub lost_echoes: usize,
+    /// Corrections made with fewer than three echoes (or none at all).
+    pub correction_fallbacks: usize,
+    /// Angle turned around the structure, degrees.
+    pub turned_deg: f64,
+    /// How far the lower ring descended at the end, m.
+    pub descended_length_m: f64,
+    /// Smallest bend radius of the structure, m.
+    pub structure_min_bend_radius_m: f64,
+}
+
+/// One command vector for the multiaxis control card.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CommandRow {
+    /// Time, s.
+    pub time: f64,
+    /// Clamp states of ring 1 and ring 2 (`true` = clamped).
+    pub clamped: [bool; 2],
+    /// The six actuator length commands, m.
+    pub lengths: [f64; 6],
+}
+
+/// The state after one executed step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseRow {
+    /// Time at the end of the step, s.
+    pub time: f64,
+    /// Semicycle number (1-based).
+    pub semicycle: usize,
+    /// Step number within the semicycle (1-based).
+    pub step: usize,
+    /// The ring that moved.
+    pub moving: Ring,
+    /// True world pose of ring 1.
+    pub ring1: Isometry3<f64>,
+    /// True world pose of ring 2.
+    pub ring2: Isometry3<f64>,
+    /// The planner's estimate of the moving ring's world pose (encoders and forward
+    /// kinematics, placed on the true clamped ring).
+    pub estimate: Isometry3<f64>,
+    /// Arc-length position of ring 1's nearest axis point, m.
+    pub ring1_s: f64,
+    /// Arc-length position of ring 2's nearest axis point, m.
+    pub ring2_s: f64,
+    /// Distance of the moving ring's centre from the true axis, m.
+    pub centering_error: f64,
+    /// Smallest ring clearance along the step's motion, m.
+    pub clearance: f64,
+    /// The commanded leg lengths of the step, m.
+    pub commanded: [f64; 6],
+    /// The step Δ used, m.
+    pub delta: f64,
+    /// How the correction was obtained.
+    pub correction: CorrectionMethod,
+}
+
+/// Something the log should say.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// Time, s.
+    pub time: f64,
+    /// Semicycle number.
+    pub semicycle: usize,
+    /// What happened.
+    pub message: String,
+}
+
+/// Everything a climb produces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClimbRun {
+    /// The figures.
+    pub summary: Summary,
+    /// Command vectors at the control rate (empty unless recording).
+    pub commands: Vec<CommandRow>,
+    /// One row per executed step (empty unless recording).
+    pub poses: Vec<PoseRow>,
+    /// The log.
+    pub events: Vec<Event>,
+}

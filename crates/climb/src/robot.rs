@@ -1,0 +1,243 @@
+//! The climbing robot's description: joint layout (from the kinematics crate), the rings'
+//! inner opening, the ultrasonic rangers, the encoders and the actuator drive.
+
+use crate::error::{in_range, non_negative, positive, ClimbError};
+use stewart_kinematics::{builtin_cpr, Geometry, LegLimits};
+
+/// The body of a ring around the structure: an annulus whose inner opening must clear the
+/// surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RingBody {
+    /// Radius of the inner opening, m.
+    pub inner_radius: f64,
+    /// Axial thickness of the ring at the opening, m (centred on the ring's plane).
+    pub thickness: f64,
+}
+
+/// Three ultrasonic rangers on a ring, in the ring's plane, looking at the ring's centre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rangers {
+    /// Distance of each transducer face from the ring's centre, m.
+    pub mount_radius: f64,
+    /// Azimuths of the three rangers in the ring frame, degrees (120° apart in the seed).
+    pub azimuths_deg: [f64; 3],
+    /// Standard deviation of the range noise, m.
+    pub noise_sigma: f64,
+    /// Resolution: readings are rounded to multiples of it, m (0 = no quantization).
+    pub resolution: f64,
+    /// Blind zone: echoes nearer than this are not reported, m.
+    pub min_range: f64,
+    /// Echoes farther than this are not reported, m.
+    pub max_range: f64,
+    /// Half-angle of the beam cone, degrees (0 = a single ray); the first echo inside the
+    /// cone is reported.
+    pub beam_half_angle_deg: f64,
+    /// Probability that a reading returns no echo at all.
+    pub lost_echo_probability: f64,
+}
+
+/// Linear encoders on the six actuators.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Encoders {
+    /// Standard deviation of the length noise, m.
+    pub noise_sigma: f64,
+    /// Resolution (quantization step), m (0 = none).
+    pub resolution: f64,
+}
+
+/// The actuator drive and the clamps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drive {
+    /// Largest actuator speed, m/s.
+    pub max_velocity: f64,
+    /// Largest actuator acceleration, m/s².
+    pub max_acceleration: f64,
+    /// Rate of the command vectors sent to the actuators, Hz.
+    pub control_rate_hz: f64,
+    /// Time to clamp one ring and release the other, s.
+    pub clamp_swap_s: f64,
+    /// Standard deviation of the actuators' positioning error (achieved − commanded), m.
+    pub tracking_sigma: f64,
+}
+
+/// Everything the climb simulator needs to know about the robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    /// Joint layout and actuator limits (limits are required for climbing).
+    pub geometry: Geometry,
+    /// Ring body around the structure (both rings alike).
+    pub ring: RingBody,
+    /// Actuator body radius, for the leg-to-surface clearance, m.
+    pub leg_radius: f64,
+    /// The rangers (both rings alike).
+    pub rangers: Rangers,
+    /// The encoders.
+    pub encoders: Encoders,
+    /// The drive.
+    pub drive: Drive,
+}
+
+impl Robot {
+    /// The built-in climbing robot: [`stewart_kinematics::builtin_cpr`] joints and limits,
+    /// with the ring opening, sensors and drive chosen to pass the palm envelope (trunks of
+    /// 0.25–0.50 m diameter ±10 %, bend radius ≥ 4 m; see `docs/climb.md`).
+    ///
+    /// ```
+    /// let robot = stewart_climb::Robot::builtin();
+    /// robot.validate().unwrap();
+    /// // The opening clears the thickest trunk of the envelope (0.50 m + 10 %) by 4 cm.
+    /// assert!(robot.ring.inner_radius - 0.275 >= 0.04);
+    /// ```
+    pub fn builtin() -> Robot {
+        Robot {
+            geometry: builtin_cpr(),
+            // Thickest trunk of the envelope: 0.25 m radius + 10 % swelling = 0.275 m, plus
+            // up to 12 mm of bark peaks: a 0.33 m opening leaves 43 mm for centring errors
+            // and the tilt of a ring in a 4 m bend.
+            ring: RingBody {
+                inner_radius: 0.33,
+                thickness: 0.06,
+            },
+            leg_radius: 0.025,
+            rangers: Rangers {
+                // Recessed 3 cm into the ring so that the thickest trunk stays outside the
+                // blind zone (0.36 − 0.287 = 73 mm > 30 mm) and the thinnest inside the
+                // maximum range (0.36 − 0.1125 = 0.25 m < 0.50 m).
+                mount_radius: 0.36,
+                azimuths_deg: [90.0, 210.0, 330.0],
+                noise_sigma: 0.002,
+                resolution: 0.001,
+                min_range: 0.03,
+                max_range: 0.50,
+                beam_half_angle_deg: 7.5,
+                lost_echo_probability: 0.02,
+            },
+            encoders: Encoders {
+                noise_sigma: 2e-5,
+                resolution: 1e-5,
+            },
+            drive: Drive {
+                max_velocity: 0.05,
+                max_acceleration: 0.10,
+                control_rate_hz: 50.0,
+                clamp_swap_s: 2.0,
+                tracking_sigma: 0.0,
+            },
+        }
+    }
+
+    /// The actuator limits (validated to exist by [`Robot::validate`]).
+    pub fn limits(&self) -> Result<LegLimits, ClimbError> {
+        self.geometry.limits().ok_or_else(|| {
+            ClimbError::invalid(
+                "robot.actuators",
+                "min_length and max_length are required to climb",
+            )
+        })
+    }
+
+    /// Checks every field; names the first offending one.
+    pub fn validate(&self) -> Result<(), ClimbError> {
+        self.limits()?;
+        positive("robot.ring.inner_radius", self.ring.inner_radius)?;
+        positive("robot.ring.thickness", self.ring.thickness)?;
+        non_negative("robot.leg_radius", self.leg_radius)?;
+        let r = &self.rangers;
+        positive("sensors.mount_radius", r.mount_radius)?;
+        if r.mount_radius < self.ring.inner_radius {
+            return Err(ClimbError::param(
+                "sensors.mount_radius",
+                r.mount_radius,
+                format!(
+                    "must be >= robot.ring.inner_radius = {}",
+                    self.ring.inner_radius
+                ),
+            ));
+        }
+        for (k, a) in r.azimuths_deg.iter().enumerate() {
+            in_range(&format!("sensors.azimuths_deg[{k}]"), *a, -360.0, 360.0)?;
+        }
+        if !spread_enough(&r.azimuths_deg) {
+            return Err(ClimbError::invalid(
+                "sensors.azimuths_deg",
+                "the three rangers must be at least 30° apart from each other",
+            ));
+        }
+        non_negative("sensors.noise_sigma", r.noise_sigma)?;
+        non_negative("sensors.resolution", r.resolution)?;
+        non_negative("sensors.min_range", r.min_range)?;
+        positive("sensors.max_range", r.max_range)?;
+        if r.max_range <= r.min_range {
+            return Err(ClimbError::param(
+                "sensors.max_range",
+                r.max_range,
+                format!("must be > sensors.min_range = {}", r.min_range),
+            ));
+        }
+        in_range(
+            "sensors.beam_half_angle_deg",
+            r.beam_half_angle_deg,
+            0.0,
+            45.0,
+        )?;
+        in_range(
+            "sensors.lost_echo_probability",
+            r.lost_echo_probability,
+            0.0,
+            1.0,
+        )?;
+        non_negative("encoders.noise_sigma", self.encoders.noise_sigma)?;
+        non_negative("encoders.resolution", self.encoders.resolution)?;
+        let d = &self.drive;
+        positive("drive.max_velocity", d.max_velocity)?;
+        positive("drive.max_acceleration", d.max_acceleration)?;
+        in_range("drive.control_rate_hz", d.control_rate_hz, 1.0, 10_000.0)?;
+        non_negative("drive.clamp_swap_s", d.clamp_swap_s)?;
+        in_range("drive.tracking_sigma", d.tracking_sigma, 0.0, 0.01)?;
+        Ok(())
+    }
+}
+
+fn spread_enough(az: &[f64; 3]) -> bool {
+    let sep = |a: f64, b: f64| {
+        let d = (a - b).rem_euclid(360.0);
+        d.min(360.0 - d)
+    };
+    sep(az[0], az[1]) >= 30.0 && sep(az[1], az[2]) >= 30.0 && sep(az[0], az[2]) >= 30.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validation_names_fields() {
+        let mut r = Robot::builtin();
+        r.rangers.noise_sigma = -1.0;
+        assert_eq!(
+            r.validate().unwrap_err().to_string(),
+            "sensors.noise_sigma = -1 must be >= 0"
+        );
+        let mut r = Robot::builtin();
+        r.rangers.azimuths_deg = [0.0, 10.0, 200.0];
+        assert!(r
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("sensors.azimuths_deg"));
+        let mut r = Robot::builtin();
+        r.drive.max_velocity = f64::NAN;
+        assert!(r
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("drive.max_velocity = NaN"));
+        let mut r = Robot::builtin();
+        r.geometry = r.geometry.with_limits(None).unwrap();
+        assert!(r
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("robot.actuators"));
+    }
+}
