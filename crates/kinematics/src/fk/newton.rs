@@ -91,6 +91,26 @@ fn residuals(
     }
 }
 
+/// The unit quaternion `exp(θ/2)` of a rotation vector `θ`.
+///
+/// For `|θ| < 0.01` rad (every step near convergence) the half-angle sine and cosine come
+/// from their Taylor series, truncated where the next term is below 1e-25: exact to
+/// rounding and without the cost of `sin`/`cos`. Larger steps use the library's exact map.
+#[inline(always)]
+fn exp_rotation(theta: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let t2 = theta.norm_squared();
+    if t2 < 1e-4 {
+        // cos(θ/2) and sin(θ/2)/θ as polynomials in θ².
+        let c = 1.0 - t2 / 8.0 * (1.0 - t2 / 48.0 * (1.0 - t2 / 120.0 * (1.0 - t2 / 224.0)));
+        let s = 0.5 * (1.0 - t2 / 24.0 * (1.0 - t2 / 80.0 * (1.0 - t2 / 168.0)));
+        let v = theta * s;
+        // |(c, v)| = 1 to rounding; the constructor renormalizes nothing.
+        UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(c, v.x, v.y, v.z))
+    } else {
+        UnitQuaternion::from_scaled_axis(*theta)
+    }
+}
+
 /// Forward kinematics by Newton–Raphson from `guess`.
 ///
 /// Each step solves `J δ = −f` with the analytic leg Jacobian ([`crate::jacobian`]) and
@@ -160,7 +180,7 @@ pub fn newton(
         let mut accepted = false;
         for _ in 0..30 {
             let t_n = t + dt * alpha;
-            let q_n = UnitQuaternion::from_scaled_axis(dth * alpha) * q;
+            let q_n = exp_rotation(&(dth * alpha)) * q;
             residuals(g, lengths, &t_n, &q_n, &mut rb_n, &mut u_n, &mut f_n);
             let n2 = f_n.norm_squared();
             // Armijo condition on ½|f|²; the exact-zero case accepts a perfect step.
@@ -186,4 +206,21 @@ pub fn newton(
         iterations: opts.max_iterations,
         residual: f.amax(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::exp_rotation;
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    #[test]
+    fn small_angle_series_matches_the_exact_map() {
+        for &t in &[0.0, 1e-9, 1e-6, 1e-4, 3e-3, 9.9e-3] {
+            let theta = Vector3::new(0.3, -0.8, 0.52).normalize() * t;
+            let a = exp_rotation(&theta);
+            let b = UnitQuaternion::from_scaled_axis(theta);
+            assert!((a.coords - b.coords).amax() < 2e-16, "t = {t}");
+            assert!((a.coords.norm() - 1.0).abs() < 2e-16);
+        }
+    }
 }
