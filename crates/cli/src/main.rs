@@ -4,6 +4,7 @@
 mod bench_cmd;
 mod climb_cmd;
 mod error;
+mod export_cmd;
 mod files;
 mod fk_cmd;
 mod geometry_file;
@@ -36,6 +37,8 @@ enum Command {
     Climb(climb_cmd::ClimbArgs),
     /// Simulate the receiver platform on the cable-suspended cabin.
     Suspension(suspension_cmd::SuspensionArgs),
+    /// Export the robot model to other tools (MuJoCo MJCF).
+    Export(export_cmd::ExportArgs),
     /// Time the kinematics on a fixed seeded set of poses.
     Bench(bench_cmd::BenchArgs),
 }
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Command::Fk(a) => fk_cmd::run(&a),
         Command::Climb(a) => climb_cmd::run(&a),
         Command::Suspension(a) => suspension_cmd::run(&a),
+        Command::Export(a) => export_cmd::run(&a),
         Command::Bench(a) => bench_cmd::run(&a),
     };
     match result {

@@ -1,0 +1,1 @@
+//! MuJoCo MJCF export of Stewart platform models.
