@@ -7,11 +7,15 @@
 //!   `q_k = [x, y, z, e0, e1, e2, e3]`, joints as constraint equations, and the stacked
 //!   `φ(q)`, `φ_q` and `γ`.
 //! * [`position`]: Newton–Raphson position analysis of a [`System`].
+//! * [`dynamics`], [`integrate`]: forward dynamics with Lagrange multipliers, Baumgarte
+//!   stabilization, RK4 with coordinate projection, energies and momenta.
 //! * [`cpr`]: the seed's 49-equation forward kinematics of the 6-UPS robot (eq. (4)),
 //!   solved by block elimination, with singularity measures of `φ_q`.
 
 pub mod cpr;
+pub mod dynamics;
 pub mod euler;
+pub mod integrate;
 pub mod position;
 pub mod primitives;
 
