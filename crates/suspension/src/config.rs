@@ -196,7 +196,7 @@ pub struct ActuatorSpec {
 }
 
 fn default_end_stop() -> f64 {
-    1e8
+    2e7
 }
 
 /// The controllers.
