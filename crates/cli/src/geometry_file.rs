@@ -149,3 +149,35 @@ pub fn parse_numbers<const N: usize>(text: &str, option: &str, what: &str) -> Cl
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn number_lists_never_panic(s in ".{0,80}") {
+            let _ = parse_numbers::<6>(&s, "--pose", "x,y,z,roll,pitch,yaw");
+        }
+
+        #[test]
+        fn geometry_text_never_panics(s in "(\\[joints\\]|\\[rings\\]|\\[actuators\\]|\\[robot\\]|base|platform|=|\\[|\\]|,|-?[0-9.e]{1,6}|nan|inf|\\n| ){0,60}") {
+            let _ = parse_geometry(&s, "g.toml");
+        }
+    }
+
+    #[test]
+    fn robot_table_of_a_scenario_is_read() {
+        let text = "title = 'x'\n[robot.rings]\nbase_radius = 0.5\nplatform_radius = 0.4\nbase_half_angle_deg = 10\nplatform_half_angle_deg = 20\n";
+        let g = parse_geometry(text, "s.toml").unwrap();
+        assert!((g.platform()[0].norm() - 0.4).abs() < 1e-15);
+    }
+
+    #[test]
+    fn both_tables_are_refused() {
+        let text = "[rings]\nbase_radius = 0.5\nplatform_radius = 0.4\nbase_half_angle_deg = 10\nplatform_half_angle_deg = 20\n[joints]\nbase = []\nplatform = []\n";
+        let e = parse_geometry(text, "g.toml").unwrap_err().to_string();
+        assert!(e.contains("either [joints] or [rings]"), "{e}");
+    }
+}
