@@ -17,6 +17,9 @@ fn main() {
     if let Some(seed) = args.get(3).and_then(|s| s.parse().ok()) {
         cfg.seed = seed;
     }
+    if args.get(4).map(String::as_str) == Some("constraints") {
+        cfg.fk = stewart_climb::FkMethod::Constraints;
+    }
     let palm = Structure::palm(&PalmParams::default()).expect("default palm");
     let start = std::time::Instant::now();
     match climb(&palm, &Robot::builtin(), &cfg) {

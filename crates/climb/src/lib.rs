@@ -22,7 +22,6 @@ pub mod clearance;
 pub mod config;
 pub mod correction;
 pub mod error;
-mod fk_choice;
 pub mod planner;
 pub mod prediction;
 pub mod report;
@@ -31,6 +30,7 @@ pub mod robot;
 pub mod sensor;
 mod sim;
 pub mod structure;
+pub mod sweep;
 pub mod trajectory;
 
 pub use config::{ClimbConfig, FkMethod, Predictor, StepRule};

@@ -66,21 +66,27 @@ pub struct Planner<'a> {
     clamped_centre: Vector3<f64>,
     radius: [Option<f64>; 2],
     last_kinematic: Isometry3<f64>,
+    constraint_fk: Option<fk::ConstraintFk>,
     /// Forward-kinematics failures so far.
     pub fk_failures: usize,
 }
 
 impl<'a> Planner<'a> {
     /// A planner for robot `g` (with limits), starting from a known kinematic pose (the
-    /// installation pose, also the first FK guess).
+    /// installation pose, also the first FK guess). Fails only if the constraint
+    /// formulation is asked for and cannot model the geometry.
     pub fn new(
         g: &'a Geometry,
         limits: LegLimits,
         rangers: &'a Rangers,
         cfg: &'a ClimbConfig,
         start: Isometry3<f64>,
-    ) -> Self {
-        Planner {
+    ) -> Result<Self, fk::FkError> {
+        let constraint_fk = match cfg.fk {
+            FkMethod::Constraints => Some(fk::ConstraintFk::new(g)?),
+            FkMethod::Newton => None,
+        };
+        Ok(Planner {
             g,
             rangers,
             cfg,
@@ -89,8 +95,9 @@ impl<'a> Planner<'a> {
             clamped_centre: Vector3::zeros(),
             radius: [None, None],
             last_kinematic: start,
+            constraint_fk,
             fk_failures: 0,
-        }
+        })
     }
 
     /// Step 1 and 6: `moving` is released, the other ring is clamped and becomes the
@@ -133,17 +140,13 @@ impl<'a> Planner<'a> {
             tolerance: 1e-12,
             max_iterations: 50,
         };
-        let solved = match self.cfg.fk {
-            FkMethod::Newton => fk::newton(self.g, encoders, &self.last_kinematic, &opts)
-                .map(|s| s.pose)
-                .ok(),
-            FkMethod::Constraints => {
-                crate::fk_choice::constraints(self.g, encoders, &self.last_kinematic).ok()
-            }
+        let solved = match &self.constraint_fk {
+            None => fk::newton(self.g, encoders, &self.last_kinematic, &opts),
+            Some(model) => model.solve(encoders, &self.last_kinematic, &opts),
         };
         match solved {
-            Some(p) => Ok(p),
-            None => {
+            Ok(s) => Ok(s.pose),
+            Err(_) => {
                 self.fk_failures += 1;
                 Err(self.last_kinematic)
             }

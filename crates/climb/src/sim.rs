@@ -14,7 +14,7 @@
 //!   the clearance is checked every `clearance_step` of actuator travel.
 
 use crate::clearance::{leg_clearance, ring_clearance};
-use crate::config::{ClimbConfig, FkMethod};
+use crate::config::ClimbConfig;
 use crate::correction::CorrectionMethod;
 use crate::error::ClimbError;
 use crate::planner::{Plan, Planner, Refusal};
@@ -64,11 +64,22 @@ pub fn climb_with_progress(
 ) -> Result<ClimbRun, ClimbError> {
     robot.validate()?;
     cfg.validate()?;
-    if cfg.fk == FkMethod::Constraints {
-        crate::fk_choice::available()?;
-    }
     let mut sim = Sim::install(structure, robot, cfg)?;
-    let reason = sim.run(progress);
+    let mut planner = Planner::new(
+        &robot.geometry,
+        sim.limits,
+        &robot.rangers,
+        cfg,
+        sim.kinematic,
+    )
+    .map_err(|e| {
+        ClimbError::invalid(
+            "climb.fk",
+            format!("the constraint formulation cannot model this robot: {e}"),
+        )
+    })?;
+    let reason = sim.run(&mut planner, progress);
+    sim.fk_failures = planner.fk_failures;
     Ok(sim.finish(reason))
 }
 
@@ -327,21 +338,7 @@ impl<'a> Sim<'a> {
         (ok, step_clearance)
     }
 
-    fn run(&mut self, progress: &mut dyn FnMut(f64)) -> StopReason {
-        let robot = self.robot;
-        let mut planner = Planner::new(
-            &robot.geometry,
-            self.limits,
-            &robot.rangers,
-            self.cfg,
-            self.kinematic,
-        );
-        let reason = self.run_with(&mut planner, progress);
-        self.fk_failures = planner.fk_failures;
-        reason
-    }
-
-    fn run_with(&mut self, planner: &mut Planner<'_>, progress: &mut dyn FnMut(f64)) -> StopReason {
+    fn run(&mut self, planner: &mut Planner<'_>, progress: &mut dyn FnMut(f64)) -> StopReason {
         let mut phase = Phase::Up;
         let mut moving = Ring::Two;
         let top = self.s.length() - self.cfg.top_margin;

@@ -93,7 +93,7 @@ impl Centerline {
     /// Arc length from `u = 0` to `u` (negative before the start).
     pub fn arc_length(&self, u: f64) -> f64 {
         match self {
-            Centerline::Spline(s) => spline_arc_length(s, u),
+            Centerline::Spline(s) => s.arc_length(u),
             _ => u,
         }
     }
@@ -187,51 +187,6 @@ fn helix(radius: f64, pitch: f64, u: f64) -> CurvePoint {
         d1: Vector3::new(-radius * s / c, radius * co / c, b / c),
         d2: Vector3::new(-radius * co / (c * c), -radius * s / (c * c), 0.0),
     }
-}
-
-/// Gauss–Legendre nodes and weights on [-1, 1], 8 points (exact for degree 15).
-const GL8: [(f64, f64); 8] = [
-    (-0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
-    (-0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
-    (-0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
-    (-0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
-    (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
-    (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
-    (0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
-    (0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
-];
-
-fn gl_length(s: &CubicSpline, a: f64, b: f64) -> f64 {
-    let half = 0.5 * (b - a);
-    let mid = 0.5 * (a + b);
-    GL8.iter()
-        .map(|&(x, w)| w * s.eval(mid + half * x).1.norm())
-        .sum::<f64>()
-        * half
-}
-
-fn spline_arc_length(s: &CubicSpline, u: f64) -> f64 {
-    let end = s.param_end();
-    if u <= 0.0 {
-        return u * s.eval(0.0).1.norm();
-    }
-    let knots = s.knots();
-    let mut total = 0.0;
-    for w in knots.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        if u <= a {
-            break;
-        }
-        let hi = u.min(b);
-        // Two Gauss panels per piece: the speed |p'| of a cubic piece is smooth, so this is
-        // accurate to round-off for pieces of a few decimetres to metres.
-        let m = 0.5 * (a + hi);
-        total += gl_length(s, a, m) + gl_length(s, m, hi);
-    }
-    if u > end {
-        total += (u - end) * s.eval(end).1.norm();
-    }
-    total
 }
 
 #[cfg(test)]

@@ -31,6 +31,8 @@ struct Piece {
 pub struct CubicSpline {
     knots: Vec<f64>,
     pieces: Vec<Piece>,
+    /// Arc length from the start to each knot.
+    arc: Vec<f64>,
 }
 
 impl CubicSpline {
@@ -80,7 +82,54 @@ impl CubicSpline {
                 }
             })
             .collect();
-        Some(CubicSpline { knots, pieces })
+        let mut spline = CubicSpline {
+            knots,
+            pieces,
+            arc: Vec::new(),
+        };
+        let mut arc = Vec::with_capacity(n);
+        arc.push(0.0);
+        for k in 0..n - 1 {
+            arc.push(arc[k] + spline.piece_length(k, spline.knots[k + 1] - spline.knots[k]));
+        }
+        spline.arc = arc;
+        Some(spline)
+    }
+
+    /// Arc length from `u = 0` to `u`: the tabulated length to the piece's knot plus a
+    /// Gauss–Legendre integral of the speed over the rest (linear continuation outside).
+    pub fn arc_length(&self, u: f64) -> f64 {
+        let end = self.param_end();
+        if u <= 0.0 {
+            return u * self.eval(0.0).1.norm();
+        }
+        if u >= end {
+            return self.arc[self.arc.len() - 1] + (u - end) * self.eval(end).1.norm();
+        }
+        let k = self.piece_index(u);
+        self.arc[k] + self.piece_length(k, u - self.knots[k])
+    }
+
+    /// Length of piece `k` from its start to local parameter `t`: two 8-point Gauss panels
+    /// (the speed of a cubic piece is smooth: accurate to round-off for pieces of decimetres
+    /// to metres).
+    fn piece_length(&self, k: usize, t: f64) -> f64 {
+        let panel = |a: f64, b: f64| {
+            let half = 0.5 * (b - a);
+            let mid = 0.5 * (a + b);
+            GL8.iter()
+                .map(|&(x, w)| w * self.eval_piece(k, mid + half * x).1.norm())
+                .sum::<f64>()
+                * half
+        };
+        panel(0.0, 0.5 * t) + panel(0.5 * t, t)
+    }
+
+    fn piece_index(&self, u: f64) -> usize {
+        self.knots
+            .partition_point(|&x| x <= u)
+            .saturating_sub(1)
+            .min(self.pieces.len() - 1)
     }
 
     /// The parameter range end `U` (total chord length); the curve's own part is `[0, U]`.
@@ -122,6 +171,18 @@ impl CubicSpline {
         (p, d1, d2)
     }
 }
+
+/// Gauss–Legendre nodes and weights on [-1, 1], 8 points (exact for degree 15).
+const GL8: [(f64, f64); 8] = [
+    (-0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+    (-0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
+    (-0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+    (-0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
+    (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+];
 
 /// Second derivatives `M_k` of the natural spline (`M_0 = M_{n-1} = 0`), by the Thomas
 /// algorithm on the tridiagonal continuity system.
