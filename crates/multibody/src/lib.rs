@@ -11,6 +11,27 @@
 //!   stabilization, RK4 with coordinate projection, energies and momenta.
 //! * [`cpr`]: the seed's 49-equation forward kinematics of the 6-UPS robot (eq. (4)),
 //!   solved by block elimination, with singularity measures of `φ_q`.
+//!
+//! ```
+//! use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
+//! use stewart_multibody::cpr::{hexagonal_layout, CprModel, CprOptions, SINGULAR_CONDITION};
+//!
+//! let (base, platform) = hexagonal_layout(0.30, 0.25, 0.2, 0.2);
+//! let robot = CprModel::new(&base, &platform).unwrap();
+//! // Leg lengths of a pose, seed eqs. (2)–(3).
+//! let pose = Isometry3::from_parts(Translation3::new(0.02, 0.0, 0.52),
+//!     UnitQuaternion::from_euler_angles(0.0, 0.05, 0.1));
+//! let lengths: [f64; 6] = std::array::from_fn(|i|
+//!     (pose * Point3::from(platform[i]) - Point3::from(base[i])).norm());
+//! // Forward kinematics on the 49 equations of seed eq. (4).
+//! let sol = robot.solve(&lengths, &Isometry3::translation(0.0, 0.0, 0.5),
+//!     &CprOptions::default()).unwrap();
+//! assert!(sol.length_residual <= 1e-12);
+//! assert!(robot.phi(&sol.q, &lengths).amax() <= 1e-13);
+//! assert!(!robot.singularity(&sol.q).is_near_singular(SINGULAR_CONDITION));
+//! ```
+
+#![warn(missing_docs)]
 
 pub mod cpr;
 pub mod dynamics;

@@ -149,8 +149,17 @@ pub(crate) fn ring_normalization(ring: &Ring) -> (f64, Row7) {
 
 impl CprModel {
     /// The 49 constraint equations of seed eq. (4), `φ = [φ^K; φ^D; φ^P]`, at
-    /// coordinates `q` for actuator lengths `lengths` (row order in the module docs of
-    /// [`crate::cpr`]). No validation: non-finite input gives non-finite output.
+    /// coordinates `q` (`q[7k..7k+7]` leg `k`, `q[42..49]` ring 2) for actuator lengths
+    /// `lengths`. With `A_k` the leg's rotation, `d_k = r + A b_k − r_k` and `h_k` the
+    /// first universal-joint axis, the rows are:
+    ///
+    /// * rows `6k..6k+3`: `r_k − a_k` (universal joint centre on ring 1);
+    /// * row `6k+3`: `h_k · A_k x'` (cross axes perpendicular);
+    /// * rows `6k+4`, `6k+5`: `(A_k x')·d_k`, `(A_k y')·d_k` (`B_k` on the leg axis);
+    /// * row `36+k` (`φ^D`): `(A_k z')·d_k − C_k` (actuator length);
+    /// * rows `42+k` and 48 (`φ^P`): `pᵀp − 1` of leg `k` and of ring 2.
+    ///
+    /// No validation: non-finite input gives non-finite output.
     pub fn phi(&self, q: &SVector<f64, N>, lengths: &[f64; 6]) -> SVector<f64, N> {
         let ring = Ring::read(q);
         let mut phi = SVector::<f64, N>::zeros();
