@@ -1,17 +1,21 @@
-//! Criterion benches of inverse kinematics and Newton forward kinematics on the built-in
+//! Criterion benches of inverse kinematics and both forward-kinematics formulations on the built-in
 //! climbing robot, over a fixed seeded set of workspace poses.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
-use stewart_kinematics::{builtin_cpr, fk, leg_lengths, sample, Isometry3, UnitQuaternion, Vector3};
+use stewart_kinematics::{
+    builtin_cpr, fk, leg_lengths, sample, Isometry3, UnitQuaternion, Vector3,
+};
 
 fn poses(n: usize) -> Vec<Isometry3<f64>> {
     let g = builtin_cpr();
     let bx = sample::PoseBox::for_geometry(&g);
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
-    (0..n).map(|_| sample::workspace_pose(&g, &bx, &mut rng).unwrap()).collect()
+    (0..n)
+        .map(|_| sample::workspace_pose(&g, &bx, &mut rng).unwrap())
+        .collect()
 }
 
 fn bench(c: &mut Criterion) {
@@ -23,7 +27,8 @@ fn bench(c: &mut Criterion) {
         .map(|p| {
             let mut q = *p;
             q.translation.vector += Vector3::new(1e-3, 0.0, 0.0);
-            q.rotation = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 1e-3, 0.0)) * q.rotation;
+            q.rotation =
+                UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 1e-3, 0.0)) * q.rotation;
             q
         })
         .collect();
@@ -40,6 +45,17 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % ps.len();
             black_box(fk::newton(&g, black_box(&ls[k]), black_box(&warm[k]), &opts).unwrap())
+        })
+    });
+    let model = fk::ConstraintFk::new(&g).unwrap();
+    c.bench_function("fk_constraints_warm", |b| {
+        b.iter(|| {
+            k = (k + 1) % ps.len();
+            black_box(
+                model
+                    .solve(black_box(&ls[k]), black_box(&warm[k]), &opts)
+                    .unwrap(),
+            )
         })
     });
     c.bench_function("fk_newton_cold", |b| {

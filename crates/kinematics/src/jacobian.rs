@@ -24,9 +24,9 @@ pub fn jacobian(g: &Geometry, pose: &Isometry3<f64>) -> Matrix6<f64> {
     let r = leg_vectors(g, pose);
     let rot = pose.rotation.to_rotation_matrix();
     let mut j = Matrix6::zeros();
-    for i in 0..6 {
-        let u = r[i] / r[i].norm();
-        let m = (rot * g.platform()[i]).cross(&u);
+    for (i, (ri, bi)) in r.iter().zip(g.platform()).enumerate() {
+        let u = ri / ri.norm();
+        let m = (rot * bi).cross(&u);
         j.fixed_view_mut::<1, 3>(i, 0).copy_from(&u.transpose());
         j.fixed_view_mut::<1, 3>(i, 3).copy_from(&m.transpose());
     }
@@ -74,5 +74,6 @@ pub fn conditioning(g: &Geometry, pose: &Isometry3<f64>) -> Conditioning {
 /// `max_condition` (use [`DEFAULT_SINGULAR_CONDITION`] unless the application knows
 /// better).
 pub fn is_near_singular(g: &Geometry, pose: &Isometry3<f64>, max_condition: f64) -> bool {
-    !(conditioning(g, pose).condition_number <= max_condition)
+    let c = conditioning(g, pose).condition_number;
+    c.is_nan() || c > max_condition
 }

@@ -4,6 +4,9 @@
 //! straight-line elimination is several times faster than a general LU factorization
 //! object for that single use and allocates nothing.
 
+// Index loops with constant bounds are the clearest form of the elimination.
+#![allow(clippy::needless_range_loop)]
+
 /// Solves `a x = b` in place: on return `b` holds `x`. `a` is row-major and destroyed.
 /// Returns `false` when a pivot is zero or not finite (a singular matrix).
 #[inline(always)]
