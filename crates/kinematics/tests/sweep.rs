@@ -17,13 +17,15 @@ fn newton_cold_converges_on_a_million_workspace_poses() {
     for n in 0..1_000_000 {
         let p = sample::workspace_pose(&g, &bx, &mut rng).unwrap();
         let l = leg_lengths(&g, &p);
-        let s = fk::newton(&g, &l, &home, &opts)
-            .unwrap_or_else(|e| panic!("pose #{n} {p:?}: {e}"));
+        let s = fk::newton(&g, &l, &home, &opts).unwrap_or_else(|e| panic!("pose #{n} {p:?}: {e}"));
         worst_res = worst_res.max(s.residual);
         worst_it = worst_it.max(s.iterations);
         worst_pos = worst_pos.max((s.pose.translation.vector - p.translation.vector).norm());
     }
     eprintln!("worst residual {worst_res:e} m, worst position error {worst_pos:e} m, max iterations {worst_it}");
     assert!(worst_res <= 1e-12);
-    assert!(worst_pos <= 1e-9, "a solve landed on another assembly mode: {worst_pos}");
+    assert!(
+        worst_pos <= 1e-9,
+        "a solve landed on another assembly mode: {worst_pos}"
+    );
 }
