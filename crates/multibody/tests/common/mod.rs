@@ -1,4 +1,4 @@
-//! Shared helpers of the integration tests: a reference robot and inverse kinematics
+//! Shared test fixtures: a reference robot and inverse kinematics
 //! written out by hand from seed eqs. (2)–(3).
 
 #![allow(dead_code)]
