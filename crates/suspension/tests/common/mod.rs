@@ -1,0 +1,66 @@
+//! The reference scenario for the tests, read from the built-in scenario file.
+#![allow(dead_code)]
+
+use stewart_kinematics::{Geometry, HexRings, LegLimits};
+use stewart_suspension::build::{build, System};
+use stewart_suspension::config::Scenario;
+
+/// The text of the built-in `fast-feed` scenario.
+pub const FAST_FEED: &str = include_str!("../../../../scenarios/fast-feed.toml");
+
+fn section<T: serde::de::DeserializeOwned>(t: &toml::Table, key: &str) -> T {
+    t.get(key)
+        .unwrap_or_else(|| panic!("missing [{key}]"))
+        .clone()
+        .try_into()
+        .unwrap_or_else(|e| panic!("[{key}]: {e}"))
+}
+
+/// The `fast-feed` scenario as the library sees it.
+pub fn reference() -> Scenario {
+    let t: toml::Table = FAST_FEED.parse().expect("scenario parses");
+    let robot = t["robot"].as_table().unwrap();
+    let rings = robot["rings"].as_table().unwrap();
+    let act = robot["actuators"].as_table().unwrap();
+    let f = |tab: &toml::Table, k: &str| tab[k].as_float().unwrap();
+    let geometry = Geometry::hexagonal(
+        &HexRings {
+            base_radius: f(rings, "base_radius"),
+            platform_radius: f(rings, "platform_radius"),
+            base_half_angle_deg: f(rings, "base_half_angle_deg"),
+            platform_half_angle_deg: f(rings, "platform_half_angle_deg"),
+        },
+        Some(LegLimits::new(f(act, "min_length"), f(act, "max_length")).unwrap()),
+    )
+    .unwrap();
+    Scenario {
+        geometry,
+        environment: section(&t, "environment"),
+        car: section(&t, "car"),
+        platform: section(&t, "platform"),
+        mount: section(&t, "mount"),
+        legs: section(&t, "legs"),
+        cables: section(&t, "cables"),
+        wind: section(&t, "wind"),
+        sensor: section(&t, "sensor"),
+        actuator: section(&t, "actuator"),
+        control: section(&t, "control"),
+        simulation: section(&t, "simulation"),
+        base_motion: None,
+    }
+}
+
+/// The reference scenario without wind, damping, drag or noise.
+pub fn undamped() -> Scenario {
+    let mut s = reference();
+    s.environment.cable_damping_ratio = 0.0;
+    s.environment.air_density = 0.0;
+    s.wind.mean_speed = 0.0;
+    s.wind.turbulence_intensity = 0.0;
+    s
+}
+
+/// Builds a scenario.
+pub fn system(s: &Scenario) -> System {
+    build(s).expect("scenario builds")
+}
