@@ -103,7 +103,9 @@ fn main() {
     // λ_i from the known point: F_i = u·u − λ e·e = 0 with u = 2g + e b − a e.
     let zero = [Complex64::new(0.0, 0.0); 6];
     let p_no_length = Params::from_joints(&a, &b, &zero);
-    let x0 = patch.reduce(&e, &g).expect("a random point is off the patch's hyperplane");
+    let x0 = patch
+        .reduce(&e, &g)
+        .expect("a random point is off the patch's hyperplane");
     let (e0, _) = patch.expand(&x0);
     let f0 = residual(&p_no_length, &patch, &x0);
     let ee = dot(&e0, &e0);
@@ -155,8 +157,12 @@ fn cx(z: Complex64) -> String {
     format!("Complex64::new({:e}, {:e})", z.re, z.im)
 }
 
-fn list(zs: &[Complex64]) -> String {
-    zs.iter().map(|z| cx(*z)).collect::<Vec<_>>().join(", ")
+/// Prints `zs` as the lines of an array literal, one number per line, indented by `pad`
+/// (the layout rustfmt keeps).
+fn print_list(zs: &[Complex64], pad: &str) {
+    for z in zs {
+        println!("{pad}{},", cx(*z));
+    }
 }
 
 fn print_source(
@@ -175,28 +181,27 @@ fn print_source(
     println!("use num_complex::Complex64;");
     println!();
     println!("pub(super) const SEED: u64 = {seed};");
-    println!(
-        "pub(super) const PATCH: [Complex64; 8] = [{}];",
-        list(&patch.c)
-    );
+    println!("pub(super) const PATCH: [Complex64; 8] = [");
+    print_list(&patch.c, "    ");
+    println!("];");
     for (name, pts) in [("BASE", a), ("PLATFORM", b)] {
         println!("pub(super) const {name}: [[Complex64; 3]; 6] = [");
         for p in pts {
-            println!("    [{}],", list(p));
+            println!("    [");
+            print_list(p, "        ");
+            println!("    ],");
         }
         println!("];");
     }
     println!("pub(super) const LAMBDA: [Complex64; 6] = [");
-    for l in lambda {
-        println!("    {},", cx(*l));
-    }
+    print_list(lambda, "    ");
     println!("];");
     println!("pub(super) const SOLUTIONS: &[[Complex64; 8]] = &[");
     for x in sols {
         let (e, g) = patch.expand(x);
         println!("    [");
-        println!("        {},", list(&e));
-        println!("        {},", list(&g));
+        print_list(&e, "        ");
+        print_list(&g, "        ");
         println!("    ],");
     }
     println!("];");

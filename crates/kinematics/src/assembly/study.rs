@@ -155,8 +155,14 @@ impl Patch {
     /// `c·(e, g)` is zero or not finite.
     pub fn reduce(&self, e: &Quat, g: &Quat) -> Option<Point> {
         let c = &self.c;
-        let ce = c[0] * e[0] + c[1] * e[1] + c[2] * e[2] + c[3] * e[3]
-            + c[4] * g[0] + c[5] * g[1] + c[6] * g[2] + c[7] * g[3];
+        let ce = c[0] * e[0]
+            + c[1] * e[1]
+            + c[2] * e[2]
+            + c[3] * e[3]
+            + c[4] * g[0]
+            + c[5] * g[1]
+            + c[6] * g[2]
+            + c[7] * g[3];
         if ce.norm() == 0.0 || !ce.is_finite() {
             return None;
         }
@@ -176,7 +182,15 @@ impl Patch {
     pub(super) fn e3_slopes(&self) -> [Complex64; UNKNOWNS] {
         let c = &self.c;
         let m = -c[3].inv();
-        [c[0] * m, c[1] * m, c[2] * m, c[4] * m, c[5] * m, c[6] * m, c[7] * m]
+        [
+            c[0] * m,
+            c[1] * m,
+            c[2] * m,
+            c[4] * m,
+            c[5] * m,
+            c[6] * m,
+            c[7] * m,
+        ]
     }
 }
 

@@ -15,9 +15,26 @@
 
 use super::linalg::Lu;
 use super::study::{apply_k, dot, leg_u, Params, Patch, Point, Quat, ZERO};
+use num_complex::Complex64;
 
 /// Number of Taylor coefficients computed, `x₀ … x₅`.
 pub const TERMS: usize = 6;
+
+/// `Σ_{j=lo}^{k−lo} a_j·a_{k−j}`, summed over each unordered pair once and doubled.
+#[inline]
+fn self_convolution(a: &[Quat; TERMS], lo: usize, k: usize) -> Complex64 {
+    let mut s = ZERO;
+    let mut j = lo;
+    while 2 * j < k {
+        s += dot(&a[j], &a[k - j]);
+        j += 1;
+    }
+    s *= 2.0;
+    if 2 * j == k {
+        s += dot(&a[j], &a[j]);
+    }
+    s
+}
 
 /// The Taylor coefficients `x₀ … x₅` of the path through `x` at parameters `p`, moving
 /// along `delta`; `lu` factors the Jacobian at `x`.
@@ -33,6 +50,7 @@ pub fn coefficients(
     let mut e: [Quat; TERMS] = [[ZERO; 4]; TERMS];
     let mut g: [Quat; TERMS] = [[ZERO; 4]; TERMS];
     let mut u: [[Quat; TERMS]; 6] = [[[ZERO; 4]; TERMS]; 6];
+    let mut dke: [Quat; 6] = [[ZERO; 4]; 6];
     xs[0] = *x;
     (e[0], g[0]) = patch.expand(x);
     for (i, ui) in u.iter_mut().enumerate() {
@@ -43,36 +61,27 @@ pub fn coefficients(
         for j in 1..k {
             r[0] += dot(&e[j], &g[k - j]);
         }
-        let mut ee_inner = ZERO;
-        for j in 1..k {
-            ee_inner += dot(&e[j], &e[k - j]);
-        }
-        let mut ee_prev = ZERO;
-        for j in 0..k {
-            ee_prev += dot(&e[j], &e[k - 1 - j]);
-        }
-        let mut known = [[ZERO; 4]; 6];
+        let ee_inner = self_convolution(&e, 1, k);
+        let ee_prev = self_convolution(&e, 0, k - 1);
         for i in 0..6 {
-            let dke = apply_k(&delta.d[i], &delta.s[i], &e[k - 1]);
-            let mut uu = ZERO;
-            for j in 1..k {
-                uu += dot(&u[i][j], &u[i][k - j]);
-            }
-            r[1 + i] =
-                dot(&u[i][0], &dke) * 2.0 + uu - p.lambda[i] * ee_inner - delta.lambda[i] * ee_prev;
-            known[i] = dke;
+            dke[i] = apply_k(&delta.d[i], &delta.s[i], &e[k - 1]);
+            r[1 + i] = dot(&u[i][0], &dke[i]) * 2.0 + self_convolution(&u[i], 1, k)
+                - p.lambda[i] * ee_inner
+                - delta.lambda[i] * ee_prev;
         }
         let y = -lu.solve(&r);
         xs[k] = y;
         let mut e3 = ZERO;
-        for j in 0..7 {
-            e3 += w[j] * y[j];
+        for (wj, yj) in w.iter().zip(y.iter()) {
+            e3 += wj * yj;
         }
         e[k] = [y[0], y[1], y[2], e3];
         g[k] = [y[3], y[4], y[5], y[6]];
-        for i in 0..6 {
-            let ke = apply_k(&p.d[i], &p.s[i], &e[k]);
-            u[i][k] = [0, 1, 2, 3].map(|m| g[k][m] * 2.0 + ke[m] + known[i][m]);
+        if k + 1 < TERMS {
+            for i in 0..6 {
+                let ke = apply_k(&p.d[i], &p.s[i], &e[k]);
+                u[i][k] = [0, 1, 2, 3].map(|m| g[k][m] * 2.0 + ke[m] + dke[i][m]);
+            }
         }
     }
     xs

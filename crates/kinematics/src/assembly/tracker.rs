@@ -32,18 +32,22 @@ pub struct TrackSettings {
     pub max_steps: usize,
     /// A path whose `|x|` exceeds this is declared to go to infinity.
     pub divergence_bound: f64,
+    /// A path that stops with `|e| < infinity_ratio·|x|` is declared to go to infinity
+    /// (for a finite pose of a scaled instance `|g| ≈ |t| |e| / 2` with `|t| ≤ 3`).
+    pub infinity_ratio: f64,
 }
 
 impl Default for TrackSettings {
     fn default() -> Self {
         TrackSettings {
-            predictor_tolerance: 1e-5,
-            corrector_tolerance: 1e-9,
+            predictor_tolerance: 1e-2,
+            corrector_tolerance: 1e-4,
             max_contraction: 0.125,
             min_step: 1e-14,
             max_step: 0.2,
             max_steps: 4000,
             divergence_bound: 1e8,
+            infinity_ratio: 1e-2,
         }
     }
 }
@@ -58,7 +62,8 @@ pub enum PathEnd {
         /// Accepted steps.
         steps: usize,
     },
-    /// `|x|` grew past [`TrackSettings::divergence_bound`]: a solution at infinity.
+    /// The path went to infinity: `|x|` grew past [`TrackSettings::divergence_bound`], or
+    /// it stopped with `e` negligible next to `g` ([`TrackSettings::infinity_ratio`]).
     Diverged {
         /// Where `t` was when the path left the bound.
         t: f64,
@@ -106,15 +111,18 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
             f64::INFINITY
         };
         let mut h = (sigma / dtau.norm()).min(h_limit);
+        if sigma / dtau.norm() > h_limit {
+        }
         loop {
             tries += 1;
             if tries > s.max_steps || h < s.min_step {
-                return PathEnd::Failed { t };
+                return stopped(patch, &x, t, s);
             }
             let t1 = if h >= t { 0.0 } else { t - h };
-            let x_pred = horner(&c, path.tau(t1).0 - tau0);
-            if let Some((x1, lu1, p1)) = correct(path, patch, &x_pred, t1, s) {
-                (t, x, lu, p) = (t1, x1, lu1, p1);
+            let mut x1 = horner(&c, path.tau(t1).0 - tau0);
+            let p1 = path.params_at(t1);
+            if correct(&p1, patch, &mut x1, &mut lu, s) {
+                (t, x, p) = (t1, x1, p1);
                 h_limit = (2.0 * h).min(s.max_step);
                 break;
             }
@@ -127,37 +135,44 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
     }
     match refine(path.target(), patch, &x, 8) {
         Some(x) => PathEnd::Finite { x, steps },
-        None => PathEnd::Failed { t: 0.0 },
+        None => stopped(patch, &x, 0.0, s),
     }
 }
 
-/// Newton's corrector at `t` from the predicted point. Returns the corrected point, the
-/// factorization of the last iteration's Jacobian and the parameters at `t`.
-fn correct(
-    path: &ParameterPath,
-    patch: &Patch,
-    x_pred: &Point,
-    t: f64,
-    s: &TrackSettings,
-) -> Option<(Point, Lu, Params)> {
-    let p = path.params_at(t);
-    let mut x = *x_pred;
+/// The end of a path that could not go on: at infinity when `e` has become negligible
+/// next to `g` (the translation `t = 2 g e* / e·e` grows without bound), failed otherwise.
+fn stopped(patch: &Patch, x: &Point, t: f64, s: &TrackSettings) -> PathEnd {
+    let (e, _) = patch.expand(x);
+    let e_norm = e.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    if e_norm < s.infinity_ratio * x.norm() {
+        PathEnd::Diverged { t }
+    } else {
+        PathEnd::Failed { t }
+    }
+}
+
+/// Newton's corrector at parameters `p` from the predicted point `x`, in place. On
+/// success `lu` holds the factorization of the last iteration's Jacobian.
+fn correct(p: &Params, patch: &Patch, x: &mut Point, lu: &mut Lu, s: &TrackSettings) -> bool {
     let mut last = f64::INFINITY;
     for _ in 0..3 {
-        let (f, jac) = evaluate(&p, patch, &x);
-        let lu = Lu::factor(&jac)?;
-        let dx = lu.solve(&f);
-        x -= dx;
-        let n = rel_norm(&dx, &x);
+        let (f, jac) = evaluate(p, patch, x);
+        let Some(fresh) = Lu::factor(&jac) else {
+            return false;
+        };
+        let dx = fresh.solve(&f);
+        *x -= dx;
+        let n = rel_norm(&dx, x);
         if !n.is_finite() || n > s.max_contraction * last {
-            return None;
+            return false;
         }
         if n <= s.corrector_tolerance {
-            return Some((x, lu, p));
+            *lu = fresh;
+            return true;
         }
         last = n;
     }
-    None
+    false
 }
 
 /// Newton's method at fixed parameters until the correction stops shrinking; `None` when
