@@ -1,0 +1,219 @@
+//! `stewart climb`: the climbing parallel robot on a structure it does not know.
+//!
+//! `stewart climb [--scenario S] [--structure T.toml] [--seed N] [--fk newton|constraints]
+//! [--predictor axis|paper] [--out DIR] [--json]` climbs one structure (the built-in `palm`
+//! by default); `stewart climb sweep [...]` climbs many random palms in parallel.
+
+mod plots;
+mod scenario;
+mod sweep;
+mod tables;
+
+use crate::error::{CliError, CliResult};
+use crate::output;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use stewart_climb::climb_with_progress;
+
+/// Arguments of `stewart climb`.
+#[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct ClimbArgs {
+    #[command(subcommand)]
+    action: Option<Action>,
+    #[command(flatten)]
+    run: RunArgs,
+}
+
+#[derive(clap::Subcommand, Debug)]
+enum Action {
+    /// Climb many random palms of the envelope in parallel; report the success rate and the
+    /// worst figures.
+    Sweep(sweep::SweepArgs),
+}
+
+/// Options of a single climb.
+#[derive(clap::Args, Debug)]
+struct RunArgs {
+    /// Scenario file, or the name of a built-in one (palm, pipe, elbow, helix, random-palm);
+    /// default: palm.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Structure file (TOML) replacing the scenario's structure.
+    #[arg(long)]
+    structure: Option<PathBuf>,
+    /// Seed of the sensor and encoder noise (default: the scenario's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Forward kinematics used by the planner: newton or constraints (default: the scenario's).
+    #[arg(long)]
+    fk: Option<String>,
+    /// Prediction of the next pose: axis or paper (default: the scenario's).
+    #[arg(long)]
+    predictor: Option<String>,
+    /// Directory for summary.json, commands.csv, poses.csv, log.txt and the plots.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the summary as one JSON document on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Files a climb writes (removed first so a failed run leaves nothing complete-looking).
+const FILES: [&str; 7] = [
+    "summary.json",
+    "commands.csv",
+    "poses.csv",
+    "log.txt",
+    "path.svg",
+    "legs.svg",
+    "centering.svg",
+];
+
+/// Runs `stewart climb`.
+pub fn run(args: &ClimbArgs) -> CliResult {
+    match &args.action {
+        Some(Action::Sweep(s)) => sweep::run(s),
+        None => single(&args.run),
+    }
+}
+
+/// A progress bar on stderr, only for a terminal and not in JSON mode.
+fn progress_bar(json: bool, total: u64, label: &str) -> Option<ProgressBar> {
+    if json || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let pb = ProgressBar::new(total);
+    if let Ok(style) = ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} {elapsed}") {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb.set_prefix(label.to_string());
+    Some(pb)
+}
+
+fn single(a: &RunArgs) -> CliResult {
+    let mut loaded = scenario::load(a.scenario.as_deref())?;
+    if let Some(p) = &a.structure {
+        loaded.structure = scenario::load_structure(p)?;
+        loaded.structure_origin = p.display().to_string();
+    }
+    if let Some(seed) = a.seed {
+        loaded.config.seed = seed;
+    }
+    if let Some(f) = &a.fk {
+        loaded.config.fk = scenario::parse_fk(f)
+            .ok_or_else(|| CliError::input(format!("--fk = {f} must be newton or constraints")))?;
+    }
+    if let Some(p) = &a.predictor {
+        loaded.config.predictor = scenario::parse_predictor(p)
+            .ok_or_else(|| CliError::input(format!("--predictor = {p} must be axis or paper")))?;
+    }
+    let structure = scenario::build_structure(
+        &loaded.structure,
+        &loaded.structure_origin,
+        a.structure.is_some(),
+    )?;
+    if let Some(d) = &a.out {
+        output::create_dir(d)?;
+        output::remove_stale(d, &FILES)?;
+    }
+    let pb = progress_bar(a.json, 100, &format!("climb {}", loaded.name));
+    let mut last = 0;
+    let mut tick = |f: f64| {
+        if let Some(pb) = &pb {
+            let pos = (f * 100.0) as u64;
+            if pos > last {
+                pb.set_position(pos);
+                last = pos;
+            }
+        }
+    };
+    let run =
+        climb_with_progress(&structure, &loaded.robot, &loaded.config, &mut tick).map_err(|e| {
+            match e {
+                stewart_climb::ClimbError::Installation(_) => {
+                    CliError::compute(format!("{}: {e}", loaded.structure_origin))
+                }
+                _ => scenario::input_error(&loaded.origin, e),
+            }
+        })?;
+    if let Some(pb) = pb {
+        pb.finish_and_clear();
+    }
+    let mut summary = tables::summary_json(&run.summary);
+    if let Some(m) = summary.as_object_mut() {
+        m.insert("scenario".into(), loaded.name.clone().into());
+        m.insert("seed".into(), loaded.config.seed.into());
+        m.insert(
+            "fk".into(),
+            format!("{:?}", loaded.config.fk).to_lowercase().into(),
+        );
+        m.insert(
+            "predictor".into(),
+            format!("{:?}", loaded.config.predictor)
+                .to_lowercase()
+                .into(),
+        );
+    }
+    if let Some(d) = &a.out {
+        output::write_atomic(
+            &d.join("commands.csv"),
+            tables::commands_csv(&run.commands).as_bytes(),
+        )?;
+        output::write_atomic(
+            &d.join("poses.csv"),
+            tables::poses_csv(&run.poses).as_bytes(),
+        )?;
+        output::write_atomic(&d.join("log.txt"), tables::log_text(&run).as_bytes())?;
+        plots::path(&d.join("path.svg"), &structure, &run)?;
+        plots::legs(&d.join("legs.svg"), &loaded.robot, &run)?;
+        plots::centering(&d.join("centering.svg"), &run)?;
+        output::write_atomic(
+            &d.join("summary.json"),
+            output::json_string(&summary)?.as_bytes(),
+        )?;
+    }
+    if a.json {
+        print!("{}", output::json_string(&summary)?);
+    } else {
+        print_summary(&loaded.name, &run.summary);
+    }
+    Ok(())
+}
+
+fn print_summary(name: &str, s: &stewart_climb::Summary) {
+    println!("climb {name}: {}", s.stop_reason.as_str());
+    println!(
+        "  climbed {:.3} m of {:.3} m (reached top: {}) in {} semicycles, {} steps",
+        s.climbed_length_m,
+        s.structure_length_m,
+        if s.reached_top { "yes" } else { "no" },
+        s.semicycles,
+        s.steps
+    );
+    println!(
+        "  duration {:.1} s, mean speed {:.3} m/min",
+        s.duration_s, s.mean_speed_m_per_min
+    );
+    println!(
+        "  centring error: max {:.2} mm, RMS {:.2} mm (at clamping: max {:.2} mm)",
+        s.max_centering_error_m * 1e3,
+        s.rms_centering_error_m * 1e3,
+        s.max_clamp_centering_error_m * 1e3
+    );
+    println!(
+        "  clearance: rings {:.1} mm, legs {:.1} mm; largest ring tilt {:.2} deg",
+        s.min_clearance_m * 1e3,
+        s.min_leg_clearance_m * 1e3,
+        s.max_tilt_deg
+    );
+    println!(
+        "  stroke violations {}, singular configurations {}, FK failures {}, worst condition number {:.2}",
+        s.stroke_violations, s.singular_configurations, s.fk_failures, s.max_condition_number
+    );
+    println!(
+        "  lost echoes {}, corrections with fewer than three echoes {}",
+        s.lost_echoes, s.correction_fallbacks
+    );
+}

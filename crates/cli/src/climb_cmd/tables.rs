@@ -1,0 +1,140 @@
+//! The climb's CSV files and its JSON summary.
+
+use serde_json::{json, Value};
+use std::fmt::Write;
+use stewart_climb::correction::CorrectionMethod;
+use stewart_climb::{ClimbRun, CommandRow, PoseRow, Summary};
+use stewart_kinematics::Isometry3;
+
+/// `commands.csv`: time, clamp states (1 = clamped) and the six actuator commands.
+pub fn commands_csv(rows: &[CommandRow]) -> String {
+    let mut s = String::with_capacity(rows.len() * 90 + 64);
+    s.push_str("time_s,clamp1,clamp2,l1,l2,l3,l4,l5,l6\n");
+    for r in rows {
+        let _ = write!(
+            s,
+            "{:.3},{},{}",
+            r.time,
+            u8::from(r.clamped[0]),
+            u8::from(r.clamped[1])
+        );
+        for l in &r.lengths {
+            let _ = write!(s, ",{l:.7}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// `poses.csv`: per step, the true poses of both rings, the planner's estimate of the
+/// moving ring, positions along the structure, centring error and clearance.
+pub fn poses_csv(rows: &[PoseRow]) -> String {
+    let mut s = String::with_capacity(rows.len() * 400 + 512);
+    s.push_str("time_s,semicycle,step,moving_ring");
+    for p in ["ring1", "ring2", "estimate"] {
+        for c in ["x", "y", "z", "qw", "qx", "qy", "qz"] {
+            let _ = write!(s, ",{p}_{c}");
+        }
+    }
+    s.push_str(
+        ",ring1_s_m,ring2_s_m,centering_error_m,clearance_m,delta_m,correction,c1,c2,c3,c4,c5,c6\n",
+    );
+    for r in rows {
+        let _ = write!(
+            s,
+            "{:.3},{},{},{}",
+            r.time,
+            r.semicycle,
+            r.step,
+            r.moving.number()
+        );
+        for p in [&r.ring1, &r.ring2, &r.estimate] {
+            push_pose(&mut s, p);
+        }
+        let _ = write!(
+            s,
+            ",{:.6},{:.6},{:.7},{:.7},{:.5},{}",
+            r.ring1_s,
+            r.ring2_s,
+            r.centering_error,
+            r.clearance,
+            r.delta,
+            correction_name(r.correction)
+        );
+        for c in &r.commanded {
+            let _ = write!(s, ",{c:.7}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn push_pose(s: &mut String, p: &Isometry3<f64>) {
+    let t = p.translation.vector;
+    let q = p.rotation.coords; // [x, y, z, w]
+    let sign = if q[3] < 0.0 { -1.0 } else { 1.0 };
+    let _ = write!(
+        s,
+        ",{:.7},{:.7},{:.7},{:.9},{:.9},{:.9},{:.9}",
+        t.x,
+        t.y,
+        t.z,
+        sign * q[3],
+        sign * q[0],
+        sign * q[1],
+        sign * q[2]
+    );
+}
+
+/// Name of a correction method in the files.
+pub fn correction_name(m: CorrectionMethod) -> &'static str {
+    match m {
+        CorrectionMethod::ThreePoints => "three_points",
+        CorrectionMethod::TwoPoints => "two_points",
+        CorrectionMethod::OnePoint => "one_point",
+        CorrectionMethod::None => "none",
+    }
+}
+
+/// The summary's JSON object: the contract's keys, then the extra figures.
+pub fn summary_json(s: &Summary) -> Value {
+    json!({
+        "reached_top": s.reached_top,
+        "structure_length_m": s.structure_length_m,
+        "climbed_length_m": s.climbed_length_m,
+        "cycles": s.cycles,
+        "semicycles": s.semicycles,
+        "duration_s": s.duration_s,
+        "mean_speed_m_per_min": s.mean_speed_m_per_min,
+        "max_centering_error_m": s.max_centering_error_m,
+        "rms_centering_error_m": s.rms_centering_error_m,
+        "min_clearance_m": s.min_clearance_m,
+        "stroke_violations": s.stroke_violations,
+        "singular_configurations": s.singular_configurations,
+        "fk_failures": s.fk_failures,
+        "max_condition_number": s.max_condition_number,
+        "stop_reason": s.stop_reason.as_str(),
+        "steps": s.steps,
+        "min_leg_clearance_m": s.min_leg_clearance_m,
+        "max_tilt_deg": s.max_tilt_deg,
+        "max_clamp_centering_error_m": s.max_clamp_centering_error_m,
+        "lost_echoes": s.lost_echoes,
+        "correction_fallbacks": s.correction_fallbacks,
+        "turned_deg": s.turned_deg,
+        "descended_length_m": s.descended_length_m,
+        "structure_min_bend_radius_m": s.structure_min_bend_radius_m,
+    })
+}
+
+/// `log.txt`: the run's events, one a line.
+pub fn log_text(run: &ClimbRun) -> String {
+    let mut s = String::new();
+    for e in &run.events {
+        let _ = writeln!(
+            s,
+            "t = {:9.2} s  semicycle {:4}  {}",
+            e.time, e.semicycle, e.message
+        );
+    }
+    s
+}
