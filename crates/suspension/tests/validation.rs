@@ -1,0 +1,54 @@
+//! Bad scenario values give errors that name the field and the value.
+
+mod common;
+
+use stewart_suspension::build::build;
+use stewart_suspension::cable::CableKind;
+use stewart_suspension::SuspensionError;
+
+fn message(s: &stewart_suspension::config::Scenario) -> String {
+    build(s).expect_err("must be rejected").to_string()
+}
+
+#[test]
+fn out_of_range_values_name_their_field() {
+    let mut s = common::reference();
+    s.wind.mean_speed = -3.0;
+    assert_eq!(message(&s), "wind.mean_speed = -3 must be a finite number >= 0");
+    let mut s = common::reference();
+    s.car.mass = f64::NAN;
+    assert!(message(&s).starts_with("car.mass = NaN"));
+    let mut s = common::reference();
+    s.cables[3].ea = 0.0;
+    assert!(message(&s).starts_with("cables[3].ea = 0"), "{}", message(&s));
+    let mut s = common::reference();
+    s.sensor.rate_hz = 1000.0;
+    assert!(message(&s).contains("sensor.rate_hz = 1000 must not exceed control.rate_hz"));
+    let mut s = common::reference();
+    s.control.prediction_window = 1;
+    assert!(message(&s).starts_with("control.prediction_window = 1"));
+    let mut s = common::reference();
+    s.environment.cable_damping_ratio = 1.5;
+    assert!(message(&s).starts_with("environment.cable_damping_ratio = 1.5"));
+}
+
+#[test]
+fn impossible_layouts_are_explained() {
+    let mut s = common::reference();
+    s.cables.retain(|c| c.kind == CableKind::Stabilizing);
+    let e = build(&s).unwrap_err();
+    assert!(matches!(e, SuspensionError::Layout { .. }));
+    assert!(e.to_string().contains("at least 6 suspension cables"), "{e}");
+    // Towers below the car: the suspension cables would have to push.
+    let mut s = common::reference();
+    for c in &mut s.cables {
+        if c.kind == CableKind::Suspension {
+            c.anchor[2] = 10.0;
+        }
+    }
+    let e = build(&s).unwrap_err().to_string();
+    assert!(e.contains("a cable can only pull"), "{e}");
+    let mut s = common::reference();
+    s.cables[0].pretension = Some(1e5);
+    assert!(message(&s).contains("must be left out for a suspension cable"));
+}
