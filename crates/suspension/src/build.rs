@@ -210,7 +210,7 @@ fn design_tensions(
     })?;
     let t = a.transpose() * y;
     for (j, &i) in susp.iter().enumerate() {
-        if !(t[j] > 0.0) {
+        if t[j].is_nan() || t[j] <= 0.0 {
             return Err(SuspensionError::Layout {
                 field: format!("cables[{i}]"),
                 why: format!(

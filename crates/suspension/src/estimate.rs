@@ -79,7 +79,7 @@ pub fn extrapolate(h: &History, window: usize, t: f64) -> Option<BaseEstimate> {
             sty[i] += (tk - tm) * (y[i] - ym[i]);
         }
     }
-    if !(stt > 0.0) {
+    if stt.is_nan() || stt <= 0.0 {
         return last_measurement(h);
     }
     let tau = t - s0.time;
@@ -142,7 +142,7 @@ impl AxisFilter {
     /// Incorporates a measurement `z` of the position.
     pub fn update(&mut self, z: f64) {
         let s = self.p[(0, 0)] + self.r;
-        if !(s > 0.0) {
+        if s.is_nan() || s <= 0.0 {
             return;
         }
         let k = self.p.column(0) / s;

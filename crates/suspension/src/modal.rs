@@ -128,7 +128,7 @@ pub fn modes(
     let mut shapes = [V6::zeros(); 6];
     for (n, &i) in order.iter().enumerate() {
         let lam = eig.eigenvalues[i];
-        if !(lam > 0.0) {
+        if lam.is_nan() || lam <= 0.0 {
             return Err(fail(&format!(
                 "mode {} is not stable (ω² = {lam:.3e})",
                 n + 1

@@ -253,9 +253,9 @@ pub fn simulate(
         let lengths: [f64; 6] = std::array::from_fn(|i| {
             (ps.point(&model.legs[i].platform) - cs.point(&model.legs[i].base)).norm()
         });
-        for i in 0..6 {
-            stroke = stroke.max((lengths[i] - sys.nominal_lengths[i]).abs());
-            max_force = max_force.max(rep.leg_forces[i].abs());
+        for ((l, l0), f) in lengths.iter().zip(&sys.nominal_lengths).zip(&rep.leg_forces) {
+            stroke = stroke.max((l - l0).abs());
+            max_force = max_force.max(f.abs());
         }
         let car_pose = state.car.pose();
         let ring2 = model.ring2_pose(&state.platform.pose());

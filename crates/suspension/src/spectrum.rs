@@ -20,7 +20,7 @@ use std::f64::consts::PI;
 /// ```
 pub fn welch(x: &[f64], fs: f64, segment: usize, max_freq: f64) -> (Vec<f64>, Vec<f64>) {
     let n = segment.min(x.len());
-    if n < 4 || !(fs > 0.0) {
+    if n < 4 || fs.is_nan() || fs <= 0.0 {
         return (Vec::new(), Vec::new());
     }
     let window: Vec<f64> = (0..n)
