@@ -42,7 +42,7 @@ pub fn circle_through(p1: &Vector2<f64>, p2: &Vector2<f64>, p3: &Vector2<f64>) -
     let (a, b) = (p2 - p1, p3 - p1);
     let det = 2.0 * (a.x * b.y - a.y * b.x);
     let scale = a.norm_squared().max(b.norm_squared());
-    if !(det.abs() > 1e-9 * scale) {
+    if det.is_nan() || det.abs() <= 1e-9 * scale {
         return None;
     }
     let (na, nb) = (a.norm_squared(), b.norm_squared());
@@ -74,7 +74,7 @@ pub fn circle_through_two(p1: &Vector2<f64>, p2: &Vector2<f64>, radius: f64) -> 
 pub fn nearest_circle_through_two(p1: &Vector2<f64>, p2: &Vector2<f64>) -> Option<Circle> {
     let chord = p2 - p1;
     let len = chord.norm();
-    if !(len > 1e-9) {
+    if len.is_nan() || len <= 1e-9 {
         return None;
     }
     let dir = chord / len;

@@ -199,7 +199,7 @@ impl<'a> Planner<'a> {
             return Plan::Refuse(Refusal::Stroke);
         }
         let condition = conditioning(self.g, &kinematic).condition_number;
-        if !(condition <= self.cfg.max_condition) {
+        if condition.is_nan() || condition > self.cfg.max_condition {
             return Plan::Refuse(Refusal::Singular);
         }
         self.last_kinematic = kinematic;

@@ -32,7 +32,7 @@ pub fn predict(
     let r_new = r_prev + rot * Vector3::new(deviation.x, deviation.y, delta);
     let step = r_new - r_prev;
     let len = step.norm();
-    if !(len > 0.0) {
+    if len.is_nan() || len <= 0.0 {
         return None;
     }
     let a = step / len * if delta < 0.0 { -1.0 } else { 1.0 };
@@ -57,7 +57,7 @@ pub fn predict_along(
 ) -> Option<Isometry3<f64>> {
     let rot = pose.rotation.to_rotation_matrix();
     let n = approach.norm();
-    if !(n > 0.0) {
+    if n.is_nan() || n <= 0.0 {
         return None;
     }
     let a = approach / n;
@@ -70,7 +70,7 @@ pub fn predict_along(
 fn frame_from_approach(a: &Vector3<f64>, y_prev: &Vector3<f64>) -> Option<Rotation3<f64>> {
     let n = y_prev.cross(a);
     let nn = n.norm();
-    if !(nn > 1e-9) {
+    if nn.is_nan() || nn <= 1e-9 {
         return None;
     }
     let n = n / nn;

@@ -34,7 +34,7 @@ impl SyncMove {
     /// ```
     pub fn plan(from: &[f64; 6], to: &[f64; 6], v_max: f64, a_max: f64, rate: f64) -> SyncMove {
         let travel = (0..6).map(|i| (to[i] - from[i]).abs()).fold(0.0, f64::max);
-        if !(travel > 0.0) {
+        if travel.is_nan() || travel <= 0.0 {
             return SyncMove {
                 from: *from,
                 to: *to,
