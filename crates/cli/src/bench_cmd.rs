@@ -41,8 +41,11 @@ struct BenchOutput {
 
 /// Runs `stewart bench`.
 pub fn run(args: &BenchArgs) -> CliResult {
-    if args.poses == 0 {
-        return Err(CliError::input("--poses must be at least 1"));
+    if args.poses == 0 || args.poses > 1_000_000 {
+        return Err(CliError::input(format!(
+            "--poses {} must lie between 1 and 1000000",
+            args.poses
+        )));
     }
     let g = builtin_cpr();
     let bx = sample::PoseBox::for_geometry(&g);

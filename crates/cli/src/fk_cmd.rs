@@ -50,6 +50,22 @@ pub struct FkArgs {
     json: bool,
 }
 
+/// Refuses lengths outside the geometry's actuator limits (the contract: when limits are
+/// given, they are checked).
+fn check_limits(g: &Geometry, lengths: &[f64; 6]) -> Result<(), String> {
+    if let Some(lim) = g.limits() {
+        if let Some((i, l)) = lengths.iter().enumerate().find(|(_, l)| !lim.contains(**l)) {
+            return Err(format!(
+                "l{} = {l} m is outside the actuator limits [{}, {}] m",
+                i + 1,
+                lim.min,
+                lim.max
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// One pose in the contract's JSON form.
 #[derive(Serialize)]
 pub struct PoseJson {
@@ -113,6 +129,10 @@ pub fn run(args: &FkArgs) -> CliResult {
             "--lengths: l{} = {l} must be > 0",
             i + 1
         )));
+    }
+    check_limits(&g, &lengths).map_err(|e| CliError::input(format!("--lengths: {e}")))?;
+    if args.complex && args.method != Method::All {
+        return Err(CliError::input("--complex goes with --method all"));
     }
     let guess = match &args.guess {
         Some(s) => {
@@ -203,6 +223,7 @@ struct Row {
 
 fn parse_batch(text: &str, origin: &Path) -> CliResult<Vec<Row>> {
     let mut rows = Vec::new();
+    let mut header_seen = false;
     for (n, raw) in text.lines().enumerate() {
         let line = n + 1;
         let s = raw.trim();
@@ -210,8 +231,9 @@ fn parse_batch(text: &str, origin: &Path) -> CliResult<Vec<Row>> {
             continue;
         }
         let cells: Vec<&str> = s.split(',').map(str::trim).collect();
-        if rows.is_empty() && cells.first().is_some_and(|c| c.parse::<f64>().is_err()) {
-            continue; // header line
+        if rows.is_empty() && !header_seen && cells.iter().all(|c| c.parse::<f64>().is_err()) {
+            header_seen = true; // a header line: no cell is a number
+            continue;
         }
         if cells.len() != 6 && cells.len() != 12 {
             return Err(CliError::input(format!(
@@ -272,20 +294,38 @@ fn run_batch(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
             "--batch takes --method newton or constraints",
         ));
     }
+    if args.complex {
+        return Err(CliError::input(
+            "--complex goes with --method all, not --batch",
+        ));
+    }
     let rows = parse_batch(&read_text(path)?, path)?;
+    let first_guess = match &args.guess {
+        Some(s) => {
+            pose::from_xyz_rpy_deg(parse_numbers::<6>(s, "--guess", "x,y,z,roll,pitch,yaw")?)
+        }
+        None => g.home_pose(),
+    };
     let opts = fk::NewtonOptions::default();
     let mut results: Vec<Result<fk::FkSolution, fk::FkError>> = Vec::with_capacity(rows.len());
     let home = g.home_pose();
     let model = fk::ConstraintFk::new(g).map_err(|e| CliError::input(format!("geometry: {e}")))?;
-    // Timed: the solving loop alone (warm start from the row's guess, else the last solution).
+    let solve_one = |l: &[f64; 6], guess: &Isometry3<f64>| match args.method {
+        Method::Constraints => model.solve(l, guess, &opts),
+        _ => fk::newton(g, l, guess, &opts),
+    };
+    // Timed: the solving loop alone. Each row starts from its own guess columns, else from
+    // the previous row's solution (the first row from --guess or the home pose); a warm
+    // start that fails is retried once from the home pose, so one bad row cannot derail
+    // the rows after it.
     let start = Instant::now();
-    let mut last = home;
+    let mut last = first_guess;
     for row in &rows {
         let guess = row.guess.unwrap_or(last);
-        let r = match args.method {
-            Method::Constraints => model.solve(&row.lengths, &guess, &opts),
-            _ => fk::newton(g, &row.lengths, &guess, &opts),
-        };
+        let mut r = solve_one(&row.lengths, &guess);
+        if r.is_err() && guess != home {
+            r = solve_one(&row.lengths, &home);
+        }
         if let Ok(s) = &r {
             last = s.pose;
         }
@@ -303,6 +343,11 @@ fn run_batch(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
     let mut failures = Vec::new();
     let mut poses = Vec::with_capacity(rows.len());
     for (row, r) in rows.iter().zip(&results) {
+        let r = match (r, check_limits(g, &row.lengths)) {
+            (_, Err(e)) => Err(e),
+            (Ok(s), Ok(())) => Ok(s),
+            (Err(e), Ok(())) => Err(e.to_string()),
+        };
         match r {
             Ok(s) => {
                 let v = pose::to_xyz_rpy_deg(&s.pose);

@@ -1,6 +1,6 @@
 //! `stewart ik`: leg lengths of a pose (seed eqs. 2–3).
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 use crate::geometry_file::{load_geometry, parse_numbers};
 use crate::output::json_string;
 use serde::Serialize;
@@ -34,6 +34,13 @@ pub fn run(args: &IkArgs) -> CliResult {
     let v = parse_numbers::<6>(&args.pose, "--pose", "x,y,z,roll,pitch,yaw")?;
     let p = pose::from_xyz_rpy_deg(v);
     let lengths = leg_lengths(&g, &p);
+    if let Some((i, l)) = lengths.iter().enumerate().find(|(_, l)| !l.is_finite()) {
+        return Err(CliError::input(format!(
+            "--pose {:?}: leg length l{} = {l} is not finite (pose out of range)",
+            args.pose,
+            i + 1
+        )));
+    }
     let out = IkOutput {
         lengths,
         within_limits: within_limits(&g, &lengths),

@@ -205,11 +205,19 @@ fn bad_geometry_files_name_the_file_and_field() {
 
 #[test]
 fn unreachable_lengths_exit_with_code_1() {
+    // Within wide actuator limits, but no pose has five legs of 0.6 m and one of 3 m.
+    let g = file(&SYMMETRIC.replace("max_length = 0.9", "max_length = 5.0"));
     stewart()
-        .args(["fk", "--lengths", "0.6,0.6,0.6,0.6,0.6,3"])
+        .args([
+            "fk",
+            "--geometry",
+            g.path().to_str().unwrap(),
+            "--lengths",
+            "0.6,0.6,0.6,0.6,0.6,3",
+        ])
         .assert()
         .code(1)
-        .stderr(predicate::str::starts_with("error: "));
+        .stderr(predicate::str::starts_with("error: forward kinematics"));
 }
 
 #[test]
@@ -231,4 +239,108 @@ fn bench_prints_the_contract_keys() {
     ] {
         assert!(v[k].as_f64().unwrap() > 0.0, "{k}");
     }
+}
+
+#[test]
+fn fk_refuses_lengths_outside_the_actuator_limits() {
+    stewart()
+        .args(["fk", "--lengths", "3,3,3,3,3,3"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "l1 = 3 m is outside the actuator limits [0.45, 0.85]",
+        ));
+}
+
+#[test]
+fn nan_in_a_geometry_file_names_the_joint() {
+    let g = file("[joints]\nbase = [[0.5,0,0],[0,0.5,0],[-0.5,0,0],[0,-0.5,0],[0.3,0.3,0],[-0.3,0.3,0]]\nplatform = [[0.5,0,0],[0,0.5,0],[-0.5,0,0],[0,-0.5,0],[0.3,nan,0],[-0.3,0.3,0]]\n");
+    stewart()
+        .args([
+            "ik",
+            "--geometry",
+            g.path().to_str().unwrap(),
+            "--pose",
+            "0,0,0.6,0,0,0",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("joints.platform[4][1]"));
+}
+
+#[test]
+fn batch_writes_csv_with_header_guesses_and_out_file() {
+    let ik = |pose: &str| -> Vec<f64> {
+        let out = stewart()
+            .args(["ik", "--pose", pose, "--json"])
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        json(&out)["lengths"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let a = ik("0.01,0,0.62,1,0,2");
+    let b = ik("0,0.02,0.66,0,-2,5");
+    let row = |l: &[f64]| {
+        l.iter()
+            .map(|v| format!("{v:.17}"))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let mut csv = tempfile::Builder::new().suffix(".csv").tempfile().unwrap();
+    writeln!(csv, "l1,l2,l3,l4,l5,l6,x,y,z,roll,pitch,yaw").unwrap();
+    writeln!(csv, "{}", row(&a)).unwrap();
+    writeln!(csv, "{},0,0.02,0.66,0,-2,5", row(&b)).unwrap();
+    // A malformed first data row is an error, not a second header.
+    let mut bad = tempfile::Builder::new().suffix(".csv").tempfile().unwrap();
+    writeln!(bad, "0.65x,0.66,0.64,0.67,0.65,0.66").unwrap();
+    stewart()
+        .args(["fk", "--batch", bad.path().to_str().unwrap()])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("line 1"));
+    // CSV on stdout.
+    let out = stewart()
+        .args(["fk", "--batch", csv.path().to_str().unwrap()])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 3);
+    assert!(lines[0].starts_with("x,y,z,roll_deg"));
+    let cells: Vec<f64> = lines[2]
+        .split(',')
+        .take(6)
+        .map(|c| c.parse().unwrap())
+        .collect();
+    for (got, want) in cells.iter().zip([0.0, 0.02, 0.66, 0.0, -2.0, 5.0]) {
+        assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+    }
+    // --out writes the same CSV to a file, constraints method too.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("poses.csv");
+    stewart()
+        .args([
+            "fk",
+            "--batch",
+            csv.path().to_str().unwrap(),
+            "--method",
+            "constraints",
+            "--out",
+            path.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    let written = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(written.lines().count(), 3);
+    assert!(written.lines().all(|l| !l.ends_with("failed")));
 }

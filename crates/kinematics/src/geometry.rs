@@ -119,14 +119,27 @@ impl Geometry {
     ) -> Result<Self, GeometryError> {
         check_ring(&base, "joints.base")?;
         check_ring(&platform, "joints.platform")?;
-        if let Some(l) = limits {
-            LegLimits::new(l.min, l.max)?;
-        }
-        Ok(Geometry {
+        let g = Geometry {
             base,
             platform,
             limits,
-        })
+        };
+        if let Some(l) = limits {
+            LegLimits::new(l.min, l.max)?;
+            // The home pose needs a level ring 2 above ring 1 with mid-stroke legs.
+            let shortest = g.mean_length_at(g.lowest_height());
+            if 0.5 * (l.min + l.max) <= shortest {
+                return Err(GeometryError::Invalid {
+                    field: "actuators.max_length".into(),
+                    value: l.max,
+                    why: format!(
+                        "is too short: mid-stroke (min_length + max_length) / 2 must exceed {shortest:.6} m, \
+                         the mean leg length with ring 2 level in ring 1's plane"
+                    ),
+                });
+            }
+        }
+        Ok(g)
     }
 
     /// Two regular hexagonal rings, see [`HexRings`].
@@ -208,15 +221,23 @@ impl Geometry {
         }
     }
 
-    /// The home pose: ring 2 parallel to ring 1, its origin on ring 1's z axis, at the
-    /// height where the mean leg length is mid-stroke (or, without limits, where the mean
-    /// leg length equals the mean joint-circle radius).
+    /// The home pose: ring 2 parallel to ring 1, its origin on ring 1's z axis, above
+    /// ring 1, at the height where the mean leg length is mid-stroke (or, without limits,
+    /// where it equals the mean joint-circle radius, or exceeds the level-pose length by
+    /// that radius when the rings are far apart). [`Geometry::new`] refuses limits
+    /// whose mid-stroke is too short for such a pose.
     pub fn home_pose(&self) -> Isometry3<f64> {
         let target = match self.limits {
             Some(l) => 0.5 * (l.min + l.max),
             None => {
                 let rb: f64 = self.base.iter().map(|a| a.norm()).sum::<f64>() / 6.0;
-                0.5 * (rb + self.characteristic_length())
+                let r = 0.5 * (rb + self.characteristic_length());
+                let shortest = self.mean_length_at(self.lowest_height());
+                if r > shortest {
+                    r
+                } else {
+                    shortest + r
+                }
             }
         };
         // Mean length grows monotonically with height z >= z_min; bisect on it.
@@ -247,6 +268,24 @@ impl Geometry {
             Translation3::new(0.0, 0.0, 0.5 * (lo + hi)),
             UnitQuaternion::identity(),
         )
+    }
+}
+
+impl Geometry {
+    /// Mean leg length with ring 2 level and its origin at height `z` on ring 1's z axis.
+    fn mean_length_at(&self, z: f64) -> f64 {
+        (0..6)
+            .map(|i| (Vector3::new(0.0, 0.0, z) + self.platform[i] - self.base[i]).norm())
+            .sum::<f64>()
+            / 6.0
+    }
+
+    /// The height at which ring 2's joints are, on average, level with ring 1's.
+    fn lowest_height(&self) -> f64 {
+        -(0..6)
+            .map(|i| self.platform[i].z - self.base[i].z)
+            .sum::<f64>()
+            / 6.0
     }
 }
 

@@ -33,8 +33,12 @@ pub fn jacobian(g: &Geometry, pose: &Isometry3<f64>) -> Matrix6<f64> {
     j
 }
 
-/// 2-norm condition number `σ_max / σ_min` of a 6×6 matrix (infinite when singular).
+/// 2-norm condition number `σ_max / σ_min` of a 6×6 matrix (infinite when singular or
+/// when the matrix holds a non-finite entry, e.g. the Jacobian of a zero-length leg).
 pub fn condition_number(j: &Matrix6<f64>) -> f64 {
+    if !j.iter().all(|v| v.is_finite()) {
+        return f64::INFINITY;
+    }
     let sv = j.singular_values();
     let (max, min) = (sv.max(), sv.min());
     if min > 0.0 && min.is_finite() {
@@ -59,7 +63,11 @@ pub struct Conditioning {
 /// Determinant and dimensionless condition number of the leg Jacobian at `pose`.
 pub fn conditioning(g: &Geometry, pose: &Isometry3<f64>) -> Conditioning {
     let mut j = jacobian(g, pose);
-    let determinant = j.determinant();
+    let determinant = if j.iter().all(|v| v.is_finite()) {
+        j.determinant()
+    } else {
+        f64::NAN
+    };
     let inv_l = 1.0 / g.characteristic_length();
     for c in 3..6 {
         j.column_mut(c).scale_mut(inv_l);

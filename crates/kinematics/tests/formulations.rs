@@ -40,6 +40,7 @@ proptest! {
         prop_assert!((c.position - n.pose.translation.vector).norm() < 1e-10);
         prop_assert!(c.rotation.angle_to(&n.pose.rotation) < 1e-10);
         prop_assert!((c.position - truth.translation.vector).norm() < 1e-10);
+        prop_assert!(c.rotation.angle_to(&truth.rotation) < 1e-10);
         // The multibody solution satisfies all 49 equations and gives the requested lengths.
         let phi = model.model().phi(&c.q, &l);
         prop_assert!(phi.amax() <= 1e-12, "max |phi| = {}", phi.amax());

@@ -240,3 +240,53 @@ proptest! {
         prop_assert!(s.pose.rotation.angle_to(&pose.rotation) < 1e-10);
     }
 }
+
+#[test]
+fn zero_length_leg_gives_an_infinite_condition_number_not_a_hang() {
+    let g = builtin_cpr();
+    // Ring 2 placed so that its joint b_1 sits exactly on a_1: that leg has length zero.
+    let pose = Isometry3::translation(
+        g.base()[0].x - g.platform()[0].x,
+        g.base()[0].y - g.platform()[0].y,
+        0.0,
+    );
+    let l = leg_lengths(&g, &pose);
+    assert_eq!(l[0], 0.0);
+    let c = conditioning(&g, &pose);
+    assert!(c.condition_number.is_infinite());
+    assert!(is_near_singular(&g, &pose, DEFAULT_SINGULAR_CONDITION));
+}
+
+#[test]
+fn limits_too_short_for_a_home_pose_are_refused() {
+    let g = builtin_cpr();
+    let e = g
+        .with_limits(Some(LegLimits::new(0.1, 0.2).unwrap()))
+        .unwrap_err();
+    assert!(e.to_string().contains("actuators.max_length"), "{e}");
+    // The home pose of any accepted geometry is a regular pose at mid-stroke.
+    let home = g.home_pose();
+    assert!(!is_near_singular(&g, &home, DEFAULT_SINGULAR_CONDITION));
+    assert!(home.translation.vector.z > 0.0);
+}
+
+#[test]
+fn long_warm_started_chains_keep_a_unit_quaternion() {
+    let g = builtin_cpr();
+    let opts = fk::NewtonOptions::default();
+    let mut guess = g.home_pose();
+    for k in 0..20_000 {
+        let s = k as f64 * 1e-3;
+        let truth = from_xyz_rpy_deg([
+            0.02 * s.sin(),
+            0.02 * s.cos(),
+            0.62 + 0.05 * (0.7 * s).sin(),
+            3.0 * s.sin(),
+            2.0 * s.cos(),
+            10.0 * (0.3 * s).sin(),
+        ]);
+        let sol = fk::newton(&g, &leg_lengths(&g, &truth), &guess, &opts).unwrap();
+        guess = sol.pose;
+    }
+    assert!((guess.rotation.coords.norm() - 1.0).abs() < 1e-15);
+}

@@ -136,10 +136,12 @@ pub fn newton(
 ) -> Result<FkSolution, FkError> {
     super::check_lengths(lengths)?;
     let mut t = guess.translation.vector;
-    let mut q = guess.rotation;
-    if !(t.iter().all(|v| v.is_finite()) && q.coords.iter().all(|v| v.is_finite())) {
+    if !(t.iter().all(|v| v.is_finite()) && guess.rotation.coords.iter().all(|v| v.is_finite())) {
         return Err(FkError::InvalidGuess);
     }
+    // Renormalized on entry and on return, so that rounding cannot build up across
+    // warm-started chains of solves.
+    let mut q = UnitQuaternion::new_normalize(guess.rotation.into_inner());
     let mut rb = [Vector3::zeros(); 6];
     let mut u = [Vector3::zeros(); 6];
     let mut f = Vector6::zeros();
@@ -150,7 +152,10 @@ pub fn newton(
         let residual = f.amax();
         if residual <= opts.tolerance {
             return Ok(FkSolution {
-                pose: Isometry3::from_parts(Translation3::from(t), q),
+                pose: Isometry3::from_parts(
+                    Translation3::from(t),
+                    UnitQuaternion::new_normalize(q.into_inner()),
+                ),
                 iterations: it,
                 residual,
             });
