@@ -28,9 +28,24 @@ fn steps(c: &mut Criterion) {
         };
         let act = Actuation::Forces(sys.design.leg_forces);
         let h = 1.0 / sys.scenario.control.rate_hz;
-        let name = if massless { "rk4 step, massless legs" } else { "rk4 step, legs as bodies" };
+        let name = if massless {
+            "rk4 step, massless legs"
+        } else {
+            "rk4 step, legs as bodies"
+        };
         c.bench_function(name, |b| {
-            b.iter(|| step(&sys.model, black_box(&state), 1.0, h, &act, &wind, &Drive::Suspended).unwrap())
+            b.iter(|| {
+                step(
+                    &sys.model,
+                    black_box(&state),
+                    1.0,
+                    h,
+                    &act,
+                    &wind,
+                    &Drive::Suspended,
+                )
+                .unwrap()
+            })
         });
     }
 }
@@ -45,7 +60,9 @@ fn run(c: &mut Criterion) {
     };
     let mut g = c.benchmark_group("simulate");
     g.sample_size(10);
-    g.bench_function("fast-feed 10 s pd-predict", |b| b.iter(|| simulate(&sys, &opts, &mut |_| {}).unwrap()));
+    g.bench_function("fast-feed 10 s pd-predict", |b| {
+        b.iter(|| simulate(&sys, &opts, &mut |_| {}).unwrap())
+    });
     g.finish();
 }
 

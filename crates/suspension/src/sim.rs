@@ -253,7 +253,11 @@ pub fn simulate(
         let lengths: [f64; 6] = std::array::from_fn(|i| {
             (ps.point(&model.legs[i].platform) - cs.point(&model.legs[i].base)).norm()
         });
-        for ((l, l0), f) in lengths.iter().zip(&sys.nominal_lengths).zip(&rep.leg_forces) {
+        for ((l, l0), f) in lengths
+            .iter()
+            .zip(&sys.nominal_lengths)
+            .zip(&rep.leg_forces)
+        {
             stroke = stroke.max((l - l0).abs());
             max_force = max_force.max(f.abs());
         }

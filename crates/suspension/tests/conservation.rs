@@ -12,12 +12,22 @@ use stewart_suspension::state::State;
 use stewart_suspension::wind::WindField;
 
 /// The locked system displaced from equilibrium by `d = [δr; δθ']` of the car.
-fn displaced_state(sys: &stewart_suspension::build::System, d: &nalgebra::SVector<f64, 6>) -> State {
+fn displaced_state(
+    sys: &stewart_suspension::build::System,
+    d: &nalgebra::SVector<f64, 6>,
+) -> State {
     let car0 = sys.design.car;
     let rel = car0.inverse() * sys.design.platform;
-    let car = BodyState::at_rest(&car0).displaced(&d.fixed_rows::<3>(0).into_owned(), &d.fixed_rows::<3>(3).into_owned());
+    let car = BodyState::at_rest(&car0).displaced(
+        &d.fixed_rows::<3>(0).into_owned(),
+        &d.fixed_rows::<3>(3).into_owned(),
+    );
     let platform = BodyState::at_rest(&(car.pose() * rel));
-    State { car, platform, work: 0.0 }
+    State {
+        car,
+        platform,
+        work: 0.0,
+    }
 }
 
 #[test]
@@ -37,7 +47,16 @@ fn undamped_locked_system_conserves_energy_and_constraints_over_100_s() {
     let (mut worst_e, mut worst_l, mut worst_p) = (0.0f64, 0.0f64, 0.0f64);
     let steps = (100.0 / h).round() as usize;
     for k in 0..steps {
-        let (next, rep) = step(&sys.model, &s, k as f64 * h, h, &act, &calm, &Drive::Suspended).unwrap();
+        let (next, rep) = step(
+            &sys.model,
+            &s,
+            k as f64 * h,
+            h,
+            &act,
+            &calm,
+            &Drive::Suspended,
+        )
+        .unwrap();
         s = next;
         worst_l = worst_l.max(rep.length_drift);
         worst_p = worst_p.max(rep.euler_drift);
@@ -67,7 +86,11 @@ fn lowest_natural_frequency_matches_the_free_vibration_period() {
     let sys = common::system(&common::undamped());
     let f1 = sys.modes.frequencies[0];
     let shape = sys.modes.shapes[0];
-    let scale = 0.05 / shape.fixed_rows::<3>(0).norm().max(shape.fixed_rows::<3>(3).norm() * 5.0);
+    let scale = 0.05
+        / shape
+            .fixed_rows::<3>(0)
+            .norm()
+            .max(shape.fixed_rows::<3>(3).norm() * 5.0);
     let mut s = displaced_state(&sys, &(shape * scale));
     let axis: Vector3<f64> = shape.fixed_rows::<3>(0).into_owned().normalize();
     let r_eq = sys.design.car.translation.vector;
@@ -79,7 +102,16 @@ fn lowest_natural_frequency_matches_the_free_vibration_period() {
     let periods = 6.0;
     let steps = (periods / f1 / h).ceil() as usize;
     for k in 0..steps {
-        let (next, _) = step(&sys.model, &s, k as f64 * h, h, &act, &calm, &Drive::Suspended).unwrap();
+        let (next, _) = step(
+            &sys.model,
+            &s,
+            k as f64 * h,
+            h,
+            &act,
+            &calm,
+            &Drive::Suspended,
+        )
+        .unwrap();
         s = next;
         let x = axis.dot(&(s.car.position - r_eq));
         if prev > 0.0 && x <= 0.0 || prev < 0.0 && x >= 0.0 {
@@ -93,6 +125,12 @@ fn lowest_natural_frequency_matches_the_free_vibration_period() {
     let period = 2.0 * (crossings[n] - crossings[0]) / n as f64;
     let measured = 1.0 / period;
     println!("linearized {f1:.6} Hz, time domain {measured:.6} Hz");
-    assert!((measured / f1 - 1.0).abs() < 2e-3, "linearized {f1} Hz, measured {measured} Hz");
-    assert!((0.1..=0.3).contains(&f1), "lowest frequency {f1} Hz outside 0.1-0.3 Hz");
+    assert!(
+        (measured / f1 - 1.0).abs() < 2e-3,
+        "linearized {f1} Hz, measured {measured} Hz"
+    );
+    assert!(
+        (0.1..=0.3).contains(&f1),
+        "lowest frequency {f1} Hz outside 0.1-0.3 Hz"
+    );
 }

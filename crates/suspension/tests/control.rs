@@ -15,7 +15,14 @@ use stewart_suspension::statics::{equilibrium, Hold};
 fn locked_legs_make_the_receivers_follow_the_car_rigidly() {
     let sys = common::system(&common::reference());
     let wind = wind_field(&sys, 20.0, 7);
-    let eq = equilibrium(&sys.model, &sys.design.car, &sys.design.platform, &Hold::Locked(sys.nominal_lengths), &wind.mean()).unwrap();
+    let eq = equilibrium(
+        &sys.model,
+        &sys.design.car,
+        &sys.design.platform,
+        &Hold::Locked(sys.nominal_lengths),
+        &wind.mean(),
+    )
+    .unwrap();
     let mut s = State {
         car: BodyState::at_rest(&eq.car),
         platform: BodyState::at_rest(&eq.platform),
@@ -26,16 +33,30 @@ fn locked_legs_make_the_receivers_follow_the_car_rigidly() {
     let act = Actuation::Locked(sys.nominal_lengths);
     let (mut worst_p, mut worst_r, mut moved) = (0.0f64, 0.0f64, 0.0f64);
     for k in 0..(20.0 / h) as usize {
-        let (next, _) = step(&sys.model, &s, k as f64 * h, h, &act, &wind, &Drive::Suspended).unwrap();
+        let (next, _) = step(
+            &sys.model,
+            &s,
+            k as f64 * h,
+            h,
+            &act,
+            &wind,
+            &Drive::Suspended,
+        )
+        .unwrap();
         s = next;
         let rel = sys.model.relative_pose(&s.car.pose(), &s.platform.pose());
         worst_p = worst_p.max((rel.translation.vector - home.translation.vector).norm());
         worst_r = worst_r.max((home.rotation.inverse() * rel.rotation).angle());
         moved = moved.max((s.car.position - sys.design.car.translation.vector).norm());
     }
-    println!("car moved {moved:.3} m; ring 2 off its home pose by {worst_p:.2e} m, {worst_r:.2e} rad");
+    println!(
+        "car moved {moved:.3} m; ring 2 off its home pose by {worst_p:.2e} m, {worst_r:.2e} rad"
+    );
     assert!(moved > 0.05, "the car should move in the wind ({moved} m)");
-    assert!(worst_p < 1e-9 && worst_r < 1e-9, "{worst_p} m, {worst_r} rad");
+    assert!(
+        worst_p < 1e-9 && worst_r < 1e-9,
+        "{worst_p} m, {worst_r} rad"
+    );
 }
 
 /// A shaker test: the car moved 0.5 m at 0.2 Hz, no noise, fast sampling.
@@ -65,7 +86,11 @@ fn receiver_rms(s: &Scenario, controller: ControllerKind) -> f64 {
         seed: 1,
         settle: 10.0,
     };
-    simulate(&sys, &opts, &mut |_| {}).unwrap().summary.platform.rms_position_error_m
+    simulate(&sys, &opts, &mut |_| {})
+        .unwrap()
+        .summary
+        .platform
+        .rms_position_error_m
 }
 
 #[test]
@@ -75,11 +100,27 @@ fn delay_without_prediction_costs_two_pi_f_a_tau() {
     let e1 = receiver_rms(&shaker(t1), ControllerKind::Pd);
     let e2 = receiver_rms(&shaker(t2), ControllerKind::Pd);
     let slope = 2.0 * std::f64::consts::PI * f * a / 2f64.sqrt();
-    println!("pd: {:.3} mm at {t1} s, {:.3} mm at {t2} s; 2πfAτ/√2 = {:.3} and {:.3} mm", e1 * 1e3, e2 * 1e3, slope * t1 * 1e3, slope * t2 * 1e3);
+    println!(
+        "pd: {:.3} mm at {t1} s, {:.3} mm at {t2} s; 2πfAτ/√2 = {:.3} and {:.3} mm",
+        e1 * 1e3,
+        e2 * 1e3,
+        slope * t1 * 1e3,
+        slope * t2 * 1e3
+    );
     let got = (e2 - e1) / (t2 - t1);
-    assert!((got / slope - 1.0).abs() < 0.05, "RMS grows {got} m/s of delay, 2πfA/√2 = {slope}");
-    assert!((e2 / (slope * t2) - 1.0).abs() < 0.15, "RMS {e2} vs {}", slope * t2);
+    assert!(
+        (got / slope - 1.0).abs() < 0.05,
+        "RMS grows {got} m/s of delay, 2πfA/√2 = {slope}"
+    );
+    assert!(
+        (e2 / (slope * t2) - 1.0).abs() < 0.15,
+        "RMS {e2} vs {}",
+        slope * t2
+    );
     let p2 = receiver_rms(&shaker(t2), ControllerKind::PdPredict);
     println!("pd-predict: {:.4} mm at {t2} s", p2 * 1e3);
-    assert!(p2 < 0.05 * e2, "prediction should remove the delay error: {p2} vs {e2}");
+    assert!(
+        p2 < 0.05 * e2,
+        "prediction should remove the delay error: {p2} vs {e2}"
+    );
 }

@@ -14,14 +14,24 @@ use stewart_suspension::state::State;
 
 /// A moving state near the design pose, with the platform off its home pose.
 fn moving_state(sys: &stewart_suspension::build::System, rng: &mut ChaCha8Rng) -> State {
-    let mut r = |s: f64| Vector3::new(rng.random_range(-s..s), rng.random_range(-s..s), rng.random_range(-s..s));
+    let mut r = |s: f64| {
+        Vector3::new(
+            rng.random_range(-s..s),
+            rng.random_range(-s..s),
+            rng.random_range(-s..s),
+        )
+    };
     let mut car = BodyState::at_rest(&sys.design.car).displaced(&r(0.3), &r(0.03));
     let mut platform = BodyState::at_rest(&sys.design.platform).displaced(&r(0.2), &r(0.04));
     car.velocity = r(0.4);
     car.omega = r(0.05);
     platform.velocity = r(0.5);
     platform.omega = r(0.1);
-    State { car, platform, work: 0.0 }
+    State {
+        car,
+        platform,
+        work: 0.0,
+    }
 }
 
 fn moved(s: &BodyState, dt: f64) -> Snapshot {
@@ -50,19 +60,41 @@ fn closed_form_legs_satisfy_the_joint_equations_and_velocity_map() {
             // Body-frame rotation from c0 to c1: its skew part (acos of the trace would lose
             // the digits of such a small angle).
             let dr = c0.a.transpose() * c1.a;
-            let w_fd = Vector3::new(dr[(2, 1)] - dr[(1, 2)], dr[(0, 2)] - dr[(2, 0)], dr[(1, 0)] - dr[(0, 1)]) / (4.0 * dt);
+            let w_fd = Vector3::new(
+                dr[(2, 1)] - dr[(1, 2)],
+                dr[(0, 2)] - dr[(2, 0)],
+                dr[(1, 0)] - dr[(0, 1)],
+            ) / (4.0 * dt);
             let vr_fd = (r1.r - r0.r) / (2.0 * dt);
-            assert!((red.cylinder.v - v_fd).norm() < 1e-6, "{} vs {}", red.cylinder.v, v_fd);
-            assert!((red.cylinder.w - w_fd).norm() < 1e-6, "{} vs {}", red.cylinder.w, w_fd);
+            assert!(
+                (red.cylinder.v - v_fd).norm() < 1e-6,
+                "{} vs {}",
+                red.cylinder.v,
+                v_fd
+            );
+            assert!(
+                (red.cylinder.w - w_fd).norm() < 1e-6,
+                "{} vs {}",
+                red.cylinder.w,
+                w_fd
+            );
             assert!((red.rod.v - vr_fd).norm() < 1e-6);
-            assert!((red.rod.w - red.cylinder.w).norm() < 1e-12, "prismatic joint: equal rotation");
+            assert!(
+                (red.rod.w - red.cylinder.w).norm() < 1e-12,
+                "prismatic joint: equal rotation"
+            );
         }
     }
 }
 
 /// Car and platform accelerations from the dense 14-body equations
 /// `[M Φ_qᵀ; Φ_q 0] [q̈; λ] = [Q; γ]`.
-fn dense_accelerations(sys: &stewart_suspension::build::System, s: &State, forces: &[f64; 6], wind: &Vector3<f64>) -> DVector<f64> {
+fn dense_accelerations(
+    sys: &stewart_suspension::build::System,
+    s: &State,
+    forces: &[f64; 6],
+    wind: &Vector3<f64>,
+) -> DVector<f64> {
     let model = &sys.model;
     let b = model.leg_bodies.unwrap();
     let (cs, ps) = (s.car.snapshot(), s.platform.snapshot());
@@ -83,7 +115,10 @@ fn dense_accelerations(sys: &stewart_suspension::build::System, s: &State, force
         let (cyl, rod) = (red.cylinder, red.rod);
         let off = 12 + 12 * i;
         let push = red.placement.axis * forces[i];
-        for (o, body, inertia, f) in [(off, &cyl, &b.cylinder, -push), (off + 6, &rod, &b.rod, push)] {
+        for (o, body, inertia, f) in [
+            (off, &cyl, &b.cylinder, -push),
+            (off + 6, &rod, &b.rod, push),
+        ] {
             for k in 0..3 {
                 kkt[(o + k, o + k)] = inertia.mass;
                 kkt[(o + 3 + k, o + 3 + k)] = inertia.moments[k];
@@ -126,9 +161,22 @@ fn block_elimination_matches_the_dense_multiplier_equations() {
         let forces: [f64; 6] = std::array::from_fn(|_| rng.random_range(-2e4..2e4));
         let mut model = sys.model.clone();
         model.end_stops = None;
-        let e = evaluate(&model, &s, 0.0, &Actuation::Forces(forces), &wind, &Drive::Suspended).unwrap();
+        let e = evaluate(
+            &model,
+            &s,
+            0.0,
+            &Actuation::Forces(forces),
+            &wind,
+            &Drive::Suspended,
+        )
+        .unwrap();
         let dense = dense_accelerations(&sys, &s, &forces, &wind);
-        let mine = [e.rate.car.velocity, e.rate.car.omega, e.rate.platform.velocity, e.rate.platform.omega];
+        let mine = [
+            e.rate.car.velocity,
+            e.rate.car.omega,
+            e.rate.platform.velocity,
+            e.rate.platform.omega,
+        ];
         for (k, v) in mine.iter().enumerate() {
             let d = dense.rows(3 * k, 3).into_owned();
             let scale = d.norm().max(1.0);
@@ -154,11 +202,36 @@ fn light_legs_tend_to_the_massless_model() {
     let mut massless = sys.model.clone();
     massless.leg_bodies = None;
     let w = Vector3::new(5.0, 0.0, 0.0);
-    let a = evaluate(&light, &s, 0.0, &Actuation::Forces(forces), &w, &Drive::Suspended).unwrap();
-    let m = evaluate(&massless, &s, 0.0, &Actuation::Forces(forces), &w, &Drive::Suspended).unwrap();
-    let d = (a.rate.platform.velocity - m.rate.platform.velocity).norm() + (a.rate.car.omega - m.rate.car.omega).norm();
+    let a = evaluate(
+        &light,
+        &s,
+        0.0,
+        &Actuation::Forces(forces),
+        &w,
+        &Drive::Suspended,
+    )
+    .unwrap();
+    let m = evaluate(
+        &massless,
+        &s,
+        0.0,
+        &Actuation::Forces(forces),
+        &w,
+        &Drive::Suspended,
+    )
+    .unwrap();
+    let d = (a.rate.platform.velocity - m.rate.platform.velocity).norm()
+        + (a.rate.car.omega - m.rate.car.omega).norm();
     assert!(d < 1e-6, "difference {d}");
     // And real legs do matter: the heavy legs change the platform's acceleration.
-    let h = evaluate(&sys.model, &s, 0.0, &Actuation::Forces(forces), &w, &Drive::Suspended).unwrap();
+    let h = evaluate(
+        &sys.model,
+        &s,
+        0.0,
+        &Actuation::Forces(forces),
+        &w,
+        &Drive::Suspended,
+    )
+    .unwrap();
     assert!((h.rate.platform.velocity - m.rate.platform.velocity).norm() > 1e-3);
 }

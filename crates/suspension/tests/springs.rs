@@ -85,6 +85,11 @@ fn rigid_body_on_springs_has_closed_form_frequencies() {
     .map(|w| w / (2.0 * std::f64::consts::PI));
     expected.sort_by(f64::total_cmp);
     for (g, e) in got.frequencies.iter().zip(expected.iter()) {
-        assert!((g / e - 1.0).abs() < 1e-6, "got {:?}, expected {:?}", got.frequencies, expected);
+        assert!(
+            (g / e - 1.0).abs() < 1e-6,
+            "got {:?}, expected {:?}",
+            got.frequencies,
+            expected
+        );
     }
 }

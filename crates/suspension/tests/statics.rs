@@ -19,7 +19,11 @@ fn symmetric_layout_tensions_match_the_vertical_balance() {
     let s = common::reference();
     let sys = common::system(&s);
     let weight = sys.model.total_mass() * s.environment.gravity;
-    assert!((sys.model.total_mass() - 30_000.0).abs() < 1.0, "suspended mass {}", sys.model.total_mass());
+    assert!(
+        (sys.model.total_mass() - 30_000.0).abs() < 1.0,
+        "suspended mass {}",
+        sys.model.total_mass()
+    );
     // 8 T sinθ = W + Σ T_st (−sinφ_st), every suspension cable at the same elevation.
     let mut pull_down = 0.0;
     let mut sin_up = Vec::new();
@@ -34,7 +38,10 @@ fn symmetric_layout_tensions_match_the_vertical_balance() {
     for (i, c) in s.cables.iter().enumerate() {
         if c.kind == CableKind::Suspension {
             let t = sys.design_tensions[i];
-            assert!((t / expected - 1.0).abs() < 1e-9, "cable {i}: {t} N, hand calculation {expected} N");
+            assert!(
+                (t / expected - 1.0).abs() < 1e-9,
+                "cable {i}: {t} N, hand calculation {expected} N"
+            );
         }
     }
     // The cut cables hold the car exactly at its design position in still air.
@@ -58,11 +65,21 @@ fn heavier_car_sags_by_the_hand_calculated_vertical_stiffness() {
     let dm = 100.0;
     let mut model = sys.model.clone();
     model.car.mass += dm;
-    let eq = equilibrium(&model, &sys.design.car, &sys.design.platform, &Hold::Locked(sys.nominal_lengths), &Vector3::zeros()).unwrap();
+    let eq = equilibrium(
+        &model,
+        &sys.design.car,
+        &sys.design.platform,
+        &Hold::Locked(sys.nominal_lengths),
+        &Vector3::zeros(),
+    )
+    .unwrap();
     let sag = sys.design.car.translation.vector.z - eq.car.translation.vector.z;
     let expected = dm * s.environment.gravity / kz;
     println!("sag {sag:.6e} m, hand calculation {expected:.6e} m");
-    assert!((sag / expected - 1.0).abs() < 1e-2, "sag {sag} m, expected {expected} m");
+    assert!(
+        (sag / expected - 1.0).abs() < 1e-2,
+        "sag {sag} m, expected {expected} m"
+    );
     let drift = (eq.car.translation.vector.xy() - sys.design.car.translation.vector.xy()).norm();
     assert!(drift < 1e-6 * sag.abs().max(1e-3), "sideways drift {drift}");
 }

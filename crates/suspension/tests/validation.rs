@@ -14,13 +14,20 @@ fn message(s: &stewart_suspension::config::Scenario) -> String {
 fn out_of_range_values_name_their_field() {
     let mut s = common::reference();
     s.wind.mean_speed = -3.0;
-    assert_eq!(message(&s), "wind.mean_speed = -3 must be a finite number >= 0");
+    assert_eq!(
+        message(&s),
+        "wind.mean_speed = -3 must be a finite number >= 0"
+    );
     let mut s = common::reference();
     s.car.mass = f64::NAN;
     assert!(message(&s).starts_with("car.mass = NaN"));
     let mut s = common::reference();
     s.cables[3].ea = 0.0;
-    assert!(message(&s).starts_with("cables[3].ea = 0"), "{}", message(&s));
+    assert!(
+        message(&s).starts_with("cables[3].ea = 0"),
+        "{}",
+        message(&s)
+    );
     let mut s = common::reference();
     s.sensor.rate_hz = 1000.0;
     assert!(message(&s).contains("sensor.rate_hz = 1000 must not exceed control.rate_hz"));
@@ -38,7 +45,10 @@ fn impossible_layouts_are_explained() {
     s.cables.retain(|c| c.kind == CableKind::Stabilizing);
     let e = build(&s).unwrap_err();
     assert!(matches!(e, SuspensionError::Layout { .. }));
-    assert!(e.to_string().contains("at least 6 suspension cables"), "{e}");
+    assert!(
+        e.to_string().contains("at least 6 suspension cables"),
+        "{e}"
+    );
     // Towers below the car: the suspension cables would have to push.
     let mut s = common::reference();
     for c in &mut s.cables {

@@ -30,7 +30,7 @@ pub struct CommonArgs {
     #[arg(long)]
     seed: Option<u64>,
     /// Simulated time in seconds (default: the scenario's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     duration: Option<f64>,
     /// Directory for summary.json, the time series and the plots.
     #[arg(long)]

@@ -1,0 +1,217 @@
+//! `stewart suspension`: exit codes, one-line errors, files written, contract keys.
+
+use assert_cmd::Command;
+use serde_json::Value;
+use std::fs;
+
+fn stewart() -> Command {
+    Command::cargo_bin("stewart").unwrap()
+}
+
+fn json_of(args: &[&str]) -> Value {
+    let out = stewart().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+}
+
+fn number(v: &Value, path: &[&str]) -> f64 {
+    let mut x = v;
+    for p in path {
+        x = x
+            .get(p)
+            .unwrap_or_else(|| panic!("missing key {}", path.join(".")));
+    }
+    let n = x
+        .as_f64()
+        .unwrap_or_else(|| panic!("{} is not a number: {x}", path.join(".")));
+    assert!(n.is_finite(), "{} = {n}", path.join("."));
+    n
+}
+
+fn check_summary(v: &Value) {
+    for key in [
+        "rms_position_m",
+        "rms_orientation_deg",
+        "peak_position_m",
+        "peak_orientation_deg",
+    ] {
+        assert!(number(v, &["base", key]) >= 0.0);
+    }
+    for key in [
+        "rms_position_error_m",
+        "rms_orientation_error_deg",
+        "peak_position_error_m",
+        "peak_orientation_error_deg",
+    ] {
+        assert!(number(v, &["platform", key]) >= 0.0);
+    }
+    for key in [
+        "duration_s",
+        "min_cable_tension_n",
+        "max_leg_stroke_used_m",
+        "lowest_natural_frequency_hz",
+        "energy_drift_relative",
+    ] {
+        number(v, &[key]);
+    }
+    assert!(v["meets_spec"].is_boolean());
+    assert!(v["controller"].is_string());
+}
+
+#[test]
+fn json_summary_has_the_contract_keys() {
+    let v = json_of(&["suspension", "--duration", "1", "--json"]);
+    check_summary(&v);
+    assert_eq!(v["controller"], "pd-predict");
+    assert!((number(&v, &["duration_s"]) - 1.0).abs() < 1e-9);
+    let f = number(&v, &["lowest_natural_frequency_hz"]);
+    assert!((0.1..=0.3).contains(&f), "{f} Hz");
+}
+
+#[test]
+fn every_controller_runs() {
+    for c in ["none", "pd", "pd-predict", "kalman"] {
+        let v = json_of(&[
+            "suspension",
+            "--duration",
+            "0.5",
+            "--controller",
+            c,
+            "--seed",
+            "3",
+            "--json",
+        ]);
+        check_summary(&v);
+        assert_eq!(v["controller"], c);
+        assert_eq!(v["seed"], 3);
+    }
+}
+
+#[test]
+fn out_dir_gets_summary_series_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    stewart()
+        .args([
+            "suspension",
+            "--duration",
+            "1",
+            "--controller",
+            "kalman",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let summary: Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    check_summary(&summary);
+    let csv = fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "time_s");
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 20, "20 Hz for 1 s");
+    assert!(rows.iter().all(|r| r.split(',').count() == header.len()));
+    for name in ["displacement.svg", "spectrum.svg"] {
+        let svg = fs::read_to_string(out.join(name)).unwrap();
+        assert!(
+            svg.contains("<svg") && svg.contains("<text"),
+            "{name} has no labels"
+        );
+    }
+}
+
+#[test]
+fn compare_runs_all_controllers_on_the_same_wind() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json_of(&[
+        "suspension",
+        "compare",
+        "--duration",
+        "0.5",
+        "--json",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    let cs = v["controllers"].as_array().unwrap();
+    let names: Vec<&str> = cs
+        .iter()
+        .map(|c| c["controller"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["none", "pd", "pd-predict", "kalman"]);
+    for c in cs {
+        check_summary(c);
+    }
+    for name in ["summary.json", "compare.csv", "displacement.svg", "rms.svg"] {
+        assert!(dir.path().join(name).exists(), "{name}");
+    }
+    let text = stewart()
+        .args(["suspension", "compare", "--duration", "0.5"])
+        .output()
+        .unwrap();
+    let table = String::from_utf8(text.stdout).unwrap();
+    assert!(
+        table.contains("kalman") && table.contains("recv rms"),
+        "{table}"
+    );
+}
+
+fn one_line_error(args: &[&str], code: i32, needle: &str) {
+    let out = stewart().args(args).output().unwrap();
+    assert_eq!(out.status.code(), Some(code), "{args:?}");
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "one line: {err}");
+    assert!(err.starts_with("error: ") && err.contains(needle), "{err}");
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn bad_input_is_one_clear_line_with_exit_2() {
+    one_line_error(
+        &["suspension", "--controller", "lqr"],
+        2,
+        "--controller = lqr is not one of none, pd, pd-predict, kalman",
+    );
+    one_line_error(&["suspension", "--duration", "-1"], 2, "--duration = -1");
+    one_line_error(
+        &["suspension", "--scenario", "/nonexistent/s.toml"],
+        2,
+        "cannot read /nonexistent/s.toml",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let builtin = include_str!("../../../scenarios/fast-feed.toml");
+    let bad = dir.path().join("bad.toml");
+    fs::write(
+        &bad,
+        builtin.replace("mean_speed = 11.5", "mean_speed = -3"),
+    )
+    .unwrap();
+    one_line_error(
+        &["suspension", "--scenario", bad.to_str().unwrap()],
+        2,
+        "wind.mean_speed = -3 must be a finite number >= 0",
+    );
+    let typo = dir.path().join("typo.toml");
+    fs::write(
+        &typo,
+        builtin.replace("turbulence_intensity", "turbulence_intensty"),
+    )
+    .unwrap();
+    one_line_error(
+        &["suspension", "--scenario", typo.to_str().unwrap()],
+        2,
+        "unknown field `turbulence_intensty`",
+    );
+    let slack = dir.path().join("layout.toml");
+    fs::write(&slack, builtin.replace("280.0]", "100.0]")).unwrap();
+    one_line_error(
+        &["suspension", "--scenario", slack.to_str().unwrap()],
+        2,
+        "a cable can only pull",
+    );
+}
