@@ -21,7 +21,7 @@ impl Study {
     pub fn from_point(patch: &Patch, x: &Point) -> Option<Study> {
         let (e, g) = patch.expand(x);
         let ee = dot(&e, &e);
-        if !(ee.norm() > 1e-200) || !ee.is_finite() {
+        if !ee.is_finite() || ee.norm() <= 1e-200 {
             return None;
         }
         let mut k = ee.sqrt().inv();
@@ -62,8 +62,8 @@ impl Study {
     }
 
     /// The solution in the frame of the original instance, with its leg residual.
-    pub fn to_original(
-        &self,
+    pub fn in_original_frame(
+        self,
         s: &Scaled,
         base: &[Vector3<f64>; 6],
         platform: &[Vector3<f64>; 6],

@@ -77,8 +77,8 @@ impl Lu {
         }
         for i in (0..N).rev() {
             let mut s = y[i];
-            for j in i + 1..N {
-                s -= self.a[i][j] * y[j];
+            for (aij, yj) in self.a[i].iter().zip(y.iter()).skip(i + 1) {
+                s -= aij * yj;
             }
             y[i] = s * self.a[i][i];
         }

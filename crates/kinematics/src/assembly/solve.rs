@@ -129,7 +129,7 @@ pub fn solve_all(
             }
         }
         if !is_real && opts.include_complex {
-            complex.push(study.to_original(&scaled, base, platform, lengths));
+            complex.push(study.in_original_frame(&scaled, base, platform, lengths));
         }
     }
     Ok(AllSolutions {

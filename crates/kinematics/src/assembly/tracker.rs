@@ -111,8 +111,6 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
             f64::INFINITY
         };
         let mut h = (sigma / dtau.norm()).min(h_limit);
-        if sigma / dtau.norm() > h_limit {
-        }
         loop {
             tries += 1;
             if tries > s.max_steps || h < s.min_step {
@@ -176,7 +174,8 @@ fn correct(p: &Params, patch: &Patch, x: &mut Point, lu: &mut Lu, s: &TrackSetti
 }
 
 /// Newton's method at fixed parameters until the correction stops shrinking; `None` when
-/// it does not converge to a correction below `1e-9` (relative) within `max_iter`.
+/// it does not converge to a correction below `1e-7` (relative: the accuracy an endpoint
+/// with a Jacobian condition number near `1e8` still reaches) within `max_iter`.
 pub fn refine(p: &Params, patch: &Patch, x0: &Point, max_iter: usize) -> Option<Point> {
     let mut x = *x0;
     let mut last = f64::INFINITY;
@@ -192,7 +191,7 @@ pub fn refine(p: &Params, patch: &Patch, x0: &Point, max_iter: usize) -> Option<
             break;
         }
         x -= dx;
-        converged = n <= 1e-9;
+        converged = n <= 1e-7;
         if n <= 1e-15 {
             break;
         }
