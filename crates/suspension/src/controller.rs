@@ -19,8 +19,39 @@ use crate::dynamics::Actuation;
 use crate::estimate::{extrapolate, last_measurement, BaseEstimate, PoseFilter};
 use crate::history::History;
 use crate::sensor::PoseSample;
-use nalgebra::Isometry3;
-use stewart_kinematics::{leg_lengths, Geometry};
+use nalgebra::{Isometry3, Vector3, Vector6};
+use stewart_kinematics::{jacobian, leg_lengths, Geometry};
+
+/// The receiver platform's weight, for a feedforward that follows the leg geometry.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlatformLoad {
+    /// Platform mass, kg.
+    pub mass: f64,
+    /// Its centre of mass in the ring-2 frame, m.
+    pub com: Vector3<f64>,
+    /// Gravity (global), m/s².
+    pub gravity: Vector3<f64>,
+}
+
+impl PlatformLoad {
+    /// Leg forces that carry the platform's weight with ring 2 at `rel` in the ring-1
+    /// frame, ring 1 oriented by `ring1` in the world: `Jᵀ F = −W` with `W` the gravity
+    /// wrench about ring 2's origin (ring-1 axes).
+    pub fn leg_forces(
+        &self,
+        g: &Geometry,
+        ring1: &Isometry3<f64>,
+        rel: &Isometry3<f64>,
+    ) -> Option<[f64; 6]> {
+        let weight = ring1.rotation.inverse() * (self.gravity * self.mass);
+        let arm = rel.rotation * self.com;
+        let w = Vector6::new(weight.x, weight.y, weight.z, 0.0, 0.0, 0.0);
+        let m = arm.cross(&weight);
+        let w = Vector6::new(w[0], w[1], w[2], m.x, m.y, m.z);
+        let f = jacobian(g, rel).transpose().lu().solve(&(-w))?;
+        Some(std::array::from_fn(|i| f[i]))
+    }
+}
 
 /// Gains and limits of the leg servos.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,6 +92,7 @@ pub struct Controller {
     filter: Option<PoseFilter>,
     previous_encoder: Option<[f64; 6]>,
     saturated: usize,
+    load: Option<(PlatformLoad, [f64; 6])>,
 }
 
 /// Reference lengths and rates for a base estimate.
@@ -122,7 +154,40 @@ impl Controller {
             filter,
             previous_encoder: None,
             saturated: 0,
+            load: None,
         }
+    }
+
+    /// Makes the feedforward follow the platform's weight through the current leg
+    /// geometry (used by `kalman`): `F⁰(t) = F⁰ + F_W(now) − F_W(home)`, with `F_W` the
+    /// forces of [`PlatformLoad::leg_forces`].
+    pub fn with_load_feedforward(mut self, load: PlatformLoad) -> Self {
+        let rel0 = self.relative_target(&self.estimate_or_target());
+        let base = load.leg_forces(
+            &self.geometry,
+            &self.ring1(&self.estimate_or_target()),
+            &rel0,
+        );
+        if let Some(b) = base {
+            let offset = std::array::from_fn(|i| self.feedforward[i] - b[i]);
+            self.load = Some((load, offset));
+        }
+        self
+    }
+
+    fn estimate_or_target(&self) -> Isometry3<f64> {
+        self.history
+            .newest(0)
+            .map(|s| s.pose)
+            .unwrap_or_else(Isometry3::identity)
+    }
+
+    fn ring1(&self, car: &Isometry3<f64>) -> Isometry3<f64> {
+        car * self.mount
+    }
+
+    fn relative_target(&self, car: &Isometry3<f64>) -> Isometry3<f64> {
+        self.ring1(car).inverse() * self.target
     }
 
     /// Takes a newly delivered measurement.
@@ -166,9 +231,19 @@ impl Controller {
             None => [0.0; 6],
         };
         self.previous_encoder = Some(*encoders);
+        let feedforward = match &self.load {
+            Some((load, offset)) => {
+                let rel = self.relative_target(&est.pose);
+                match load.leg_forces(&self.geometry, &self.ring1(&est.pose), &rel) {
+                    Some(f) => std::array::from_fn(|i| f[i] + offset[i]),
+                    None => self.feedforward,
+                }
+            }
+            None => self.feedforward,
+        };
         let mut hit = false;
         let forces = std::array::from_fn(|i| {
-            let f = self.feedforward[i]
+            let f = feedforward[i]
                 + self.gains.kp * (lref[i] - encoders[i])
                 + self.gains.kd * (rref[i] - rates[i]);
             if f.abs() > self.gains.max_force {
