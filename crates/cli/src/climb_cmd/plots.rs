@@ -123,16 +123,22 @@ pub fn path(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
                 .legend(|(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], TRUNK.stroke_width(2))
                 });
-            for (pts, color, label) in [(&r1, RING1, "ring 1"), (&r2, RING2, "ring 2")] {
-                chart
-                    .draw_series(
-                        pts.iter()
-                            .map(|p| Circle::new((p[i], p[j]), 2, color.filled())),
-                    )
-                    .map_err(plot_error)?
-                    .label(label)
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
-            }
+            chart
+                .draw_series(
+                    r1.iter()
+                        .map(|p| Circle::new((p[i], p[j]), 4, RING1.stroke_width(1))),
+                )
+                .map_err(plot_error)?
+                .label("ring 1")
+                .legend(|(x, y)| Circle::new((x + 10, y), 4, RING1.stroke_width(1)));
+            chart
+                .draw_series(
+                    r2.iter()
+                        .map(|p| Circle::new((p[i], p[j]), 2, RING2.filled())),
+                )
+                .map_err(plot_error)?
+                .label("ring 2")
+                .legend(|(x, y)| Circle::new((x + 10, y), 3, RING2.filled()));
             chart
                 .configure_series_labels()
                 .position(SeriesLabelPosition::UpperLeft)
@@ -145,69 +151,91 @@ pub fn path(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
     output::write_atomic(file, svg.as_bytes())
 }
 
-/// `legs.svg`: the six actuator commands over time, with the stroke limits.
+/// `legs.svg`: the six actuator commands over time with the stroke limits: the whole climb,
+/// and its first two minutes where the synchronized trapezoidal profiles can be seen.
 pub fn legs(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
-    let rows = &run.commands;
+    let t_end = run.commands.last().map(|r| r.time).unwrap_or(1.0).max(1e-3);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1400, 900)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let (top, bottom) = root.split_vertically(450);
+        leg_panel(
+            &top,
+            robot,
+            run,
+            t_end,
+            "Actuator length commands, whole climb",
+        )?;
+        leg_panel(
+            &bottom,
+            robot,
+            run,
+            t_end.min(120.0),
+            "First two minutes: synchronized trapezoidal profiles, clamp swaps as flat steps",
+        )?;
+    }
+    output::write_atomic(file, svg.as_bytes())
+}
+
+fn leg_panel(
+    area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    robot: &Robot,
+    run: &ClimbRun,
+    t_max: f64,
+    title: &str,
+) -> CliResult<()> {
+    let rows: Vec<_> = run.commands.iter().filter(|r| r.time <= t_max).collect();
     let every = (rows.len() / 4000).max(1);
-    let t_end = rows.last().map(|r| r.time).unwrap_or(1.0).max(1e-3);
     let limits = robot.limits().ok();
     let (lo, hi) = match limits {
         Some(l) => range([l.min, l.max].into_iter()),
         None => range(rows.iter().flat_map(|r| r.lengths)),
     };
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1400, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                "Actuator length commands (synchronized trapezoidal profiles)",
-                (FONT, 22),
-            )
-            .margin(14)
-            .x_label_area_size(44)
-            .y_label_area_size(64)
-            .build_cartesian_2d(0.0..t_end, lo..hi)
-            .map_err(plot_error)?;
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, 20))
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(0.0..t_max, lo..hi)
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc("leg length (m)")
+        .draw()
+        .map_err(plot_error)?;
+    for (i, color) in LEGS.iter().enumerate() {
         chart
-            .configure_mesh()
-            .x_desc("time (s)")
-            .y_desc("leg length (m)")
-            .draw()
-            .map_err(plot_error)?;
-        for (i, color) in LEGS.iter().enumerate() {
+            .draw_series(LineSeries::new(
+                rows.iter().step_by(every).map(|r| (r.time, r.lengths[i])),
+                color,
+            ))
+            .map_err(plot_error)?
+            .label(format!("l{}", i + 1))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+    }
+    if let Some(l) = limits {
+        for (v, name) in [(l.min, "min length"), (l.max, "max length")] {
             chart
-                .draw_series(LineSeries::new(
-                    rows.iter().step_by(every).map(|r| (r.time, r.lengths[i])),
-                    color,
+                .draw_series(DashedLineSeries::new(
+                    [(0.0, v), (t_max, v)],
+                    8,
+                    6,
+                    BLACK.stroke_width(1),
                 ))
                 .map_err(plot_error)?
-                .label(format!("l{}", i + 1))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+                .label(name)
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
         }
-        if let Some(l) = limits {
-            for (v, name) in [(l.min, "min length"), (l.max, "max length")] {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        [(0.0, v), (t_end, v)],
-                        8,
-                        6,
-                        BLACK.stroke_width(1),
-                    ))
-                    .map_err(plot_error)?
-                    .label(name)
-                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-            }
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_error)?;
     }
-    output::write_atomic(file, svg.as_bytes())
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(plot_error)
 }
 
 /// `centering.svg`: after each step, the moving ring's distance from the true axis and the

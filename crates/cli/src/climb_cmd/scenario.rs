@@ -450,6 +450,16 @@ pub fn palm_params(p: &PalmSpec) -> PalmParams {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn scenario_text_never_panics(s in "(\\[structure\\]|\\[sensors\\]|\\[climb\\]|kind|=|\"palm\"|\"straight\"|\"polyline\"|radius|length|centerline|delta|noise_sigma|\\[|\\]|,|-?[0-9.e]{1,6}|nan|inf|\\n| ){0,60}") {
+            if let Ok(l) = parse(&s, "s.toml", "s") {
+                let _ = build_structure(&l.structure, "s.toml", false);
+            }
+        }
+    }
 
     #[test]
     fn every_builtin_parses_and_builds() {
