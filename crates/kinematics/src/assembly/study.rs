@@ -228,7 +228,12 @@ pub fn residual(p: &Params, patch: &Patch, x: &Point) -> Point {
 #[inline]
 pub(super) fn leg_u(p: &Params, i: usize, e: &Quat, g: &Quat) -> Quat {
     let ke = apply_k(&p.d[i], &p.s[i], e);
-    [0, 1, 2, 3].map(|k| g[k] * 2.0 + ke[k])
+    [
+        g[0] * 2.0 + ke[0],
+        g[1] * 2.0 + ke[1],
+        g[2] * 2.0 + ke[2],
+        g[3] * 2.0 + ke[3],
+    ]
 }
 
 /// Residual and Jacobian of the Study quadric and the six leg equations at `x`.
@@ -272,14 +277,20 @@ pub fn evaluate(p: &Params, patch: &Patch, x: &Point) -> (Point, Jacobian) {
         f[1 + i] = dot(&u, &u) - lam * ee;
         // ∂F/∂e = 2 Kᵀu − 2λe = −2 K u − 2λe (K is skew), ∂F/∂g = 4u.
         let ku = apply_k(&p.d[i], &p.s[i], &u);
-        let de = [0, 1, 2, 3].map(|k| (ku[k] + lam * e[k]) * -2.0);
-        let dg = u.map(|v| v * 4.0);
+        let de = [
+            (ku[0] + lam * e[0]) * -2.0,
+            (ku[1] + lam * e[1]) * -2.0,
+            (ku[2] + lam * e[2]) * -2.0,
+            (ku[3] + lam * e[3]) * -2.0,
+        ];
+        let dg = [u[0] * 4.0, u[1] * 4.0, u[2] * 4.0, u[3] * 4.0];
         put_row(&mut jac, 1 + i, &de, &dg, &w);
     }
     (f, jac)
 }
 
 /// Writes one Jacobian row from the gradients in the full coordinates `(e, g)`.
+#[inline]
 fn put_row(jac: &mut Jacobian, row: usize, de: &Quat, dg: &Quat, w: &[Complex64; UNKNOWNS]) {
     let r = &mut jac[row];
     for k in 0..3 {

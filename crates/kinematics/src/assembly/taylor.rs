@@ -21,7 +21,7 @@ use num_complex::Complex64;
 pub const TERMS: usize = 6;
 
 /// `Σ_{j=lo}^{k−lo} a_j·a_{k−j}`, summed over each unordered pair once and doubled.
-#[inline]
+#[inline(always)]
 fn self_convolution(a: &[Quat; TERMS], lo: usize, k: usize) -> Complex64 {
     let mut s = ZERO;
     let mut j = lo;
@@ -80,7 +80,13 @@ pub fn coefficients(
         if k + 1 < TERMS {
             for i in 0..6 {
                 let ke = apply_k(&p.d[i], &p.s[i], &e[k]);
-                u[i][k] = [0, 1, 2, 3].map(|m| g[k][m] * 2.0 + ke[m] + dke[i][m]);
+                let (gk, dk) = (&g[k], &dke[i]);
+                u[i][k] = [
+                    gk[0] * 2.0 + ke[0] + dk[0],
+                    gk[1] * 2.0 + ke[1] + dk[1],
+                    gk[2] * 2.0 + ke[2] + dk[2],
+                    gk[3] * 2.0 + ke[3] + dk[3],
+                ];
             }
         }
     }

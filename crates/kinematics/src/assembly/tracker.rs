@@ -20,7 +20,8 @@ use num_complex::Complex64;
 pub struct TrackSettings {
     /// Predictor error aimed at by the step-size control, relative to `1 + |x|`.
     pub predictor_tolerance: f64,
-    /// A Newton correction below this (relative to `1 + |x|`) ends the corrector.
+    /// The corrector stops when the error left, estimated from the last correction and
+    /// the observed contraction (relative to `1 + |x|`), is below this.
     pub corrector_tolerance: f64,
     /// Largest allowed ratio of two successive Newton corrections.
     pub max_contraction: f64,
@@ -32,22 +33,26 @@ pub struct TrackSettings {
     pub max_steps: usize,
     /// A path whose `|x|` exceeds this is declared to go to infinity.
     pub divergence_bound: f64,
-    /// A path that stops with `|e| < infinity_ratio·|x|` is declared to go to infinity
+    /// A path that stops near the target with `|e| < infinity_ratio·|x|` goes to infinity
     /// (for a finite pose of a scaled instance `|g| ≈ |t| |e| / 2` with `|t| ≤ 3`).
     pub infinity_ratio: f64,
+    /// Paths that stop at `t` below this may be declared to go to infinity; earlier stops
+    /// are failures.
+    pub infinity_zone: f64,
 }
 
 impl Default for TrackSettings {
     fn default() -> Self {
         TrackSettings {
             predictor_tolerance: 1e-2,
-            corrector_tolerance: 1e-4,
+            corrector_tolerance: 1e-6,
             max_contraction: 0.125,
             min_step: 1e-14,
             max_step: 0.2,
             max_steps: 4000,
             divergence_bound: 1e8,
             infinity_ratio: 1e-2,
+            infinity_zone: 1e-4,
         }
     }
 }
@@ -137,12 +142,13 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
     }
 }
 
-/// The end of a path that could not go on: at infinity when `e` has become negligible
-/// next to `g` (the translation `t = 2 g e* / e·e` grows without bound), failed otherwise.
+/// The end of a path that could not go on: at infinity when it stopped near the target
+/// (`t <` [`TrackSettings::infinity_zone`]) with `e` negligible next to `g` (the translation
+/// `t = 2 g e* / e·e` grows without bound), failed otherwise.
 fn stopped(patch: &Patch, x: &Point, t: f64, s: &TrackSettings) -> PathEnd {
     let (e, _) = patch.expand(x);
     let e_norm = e.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-    if e_norm < s.infinity_ratio * x.norm() {
+    if t < s.infinity_zone && e_norm < s.infinity_ratio * x.norm() {
         PathEnd::Diverged { t }
     } else {
         PathEnd::Failed { t }
@@ -164,7 +170,10 @@ fn correct(p: &Params, patch: &Patch, x: &mut Point, lu: &mut Lu, s: &TrackSetti
         if !n.is_finite() || n > s.max_contraction * last {
             return false;
         }
-        if n <= s.corrector_tolerance {
+        // The error left after this correction: about `θ n` with `θ = n / last` the
+        // observed contraction (quadratic convergence makes θ itself of order n).
+        let left = if last.is_finite() { n * n / last } else { n };
+        if left <= s.corrector_tolerance {
             *lu = fresh;
             return true;
         }
