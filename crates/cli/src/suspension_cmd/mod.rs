@@ -67,7 +67,13 @@ const RUN_FILES: [&str; 4] = [
     "spectrum.svg",
 ];
 /// Files a comparison writes.
-const COMPARE_FILES: [&str; 4] = ["summary.json", "compare.csv", "displacement.svg", "rms.svg"];
+const COMPARE_FILES: [&str; 5] = [
+    "summary.json",
+    "compare.csv",
+    "displacement.svg",
+    "rms.svg",
+    "spectrum.svg",
+];
 
 /// Runs `stewart suspension`.
 pub fn run(args: &SuspensionArgs) -> CliResult {
@@ -261,6 +267,9 @@ fn compare(c: &CommonArgs) -> CliResult {
             .collect();
         plots::displacement(&d.join("displacement.svg"), &pairs)?;
         plots::rms_bars(&d.join("rms.svg"), &pairs)?;
+        if let Some((_, free)) = pairs.iter().find(|(k, _)| *k == ControllerKind::None) {
+            plots::spectrum(&d.join("spectrum.svg"), free, &sys)?;
+        }
         output::write_atomic(
             &d.join("summary.json"),
             output::json_string(&doc)?.as_bytes(),

@@ -45,6 +45,9 @@ pub fn displacement(path: &Path, runs: &[(ControllerKind, &Run)]) -> CliResult<(
         root.fill(&WHITE).map_err(plot_error)?;
         let panels = root.split_evenly((rows, 2));
         for (row, (kind, run)) in runs.iter().enumerate() {
+            // Every sample for the ranges, at most ~3000 points per curve for the lines.
+            let stride = (run.records.len() / 3000).max(1);
+            let shown = || run.records.iter().step_by(stride);
             let t_end = run.records.last().map(|r| r.time).unwrap_or(1.0);
             let (lo, hi) = range(run.records.iter().flat_map(|r| r.base_offset));
             let mut chart = ChartBuilder::on(&panels[2 * row])
@@ -69,7 +72,7 @@ pub fn displacement(path: &Path, runs: &[(ControllerKind, &Run)]) -> CliResult<(
             for (k, (name, color)) in AXES.iter().enumerate() {
                 chart
                     .draw_series(LineSeries::new(
-                        run.records.iter().map(|r| (r.time, r.base_offset[k])),
+                        shown().map(|r| (r.time, r.base_offset[k])),
                         color,
                     ))
                     .map_err(plot_error)?
@@ -106,9 +109,7 @@ pub fn displacement(path: &Path, runs: &[(ControllerKind, &Run)]) -> CliResult<(
             for (k, (name, color)) in AXES.iter().enumerate() {
                 chart
                     .draw_series(LineSeries::new(
-                        run.records
-                            .iter()
-                            .map(|r| (r.time, r.platform_error[k] * 1e3)),
+                        shown().map(|r| (r.time, r.platform_error[k] * 1e3)),
                         color,
                     ))
                     .map_err(plot_error)?
