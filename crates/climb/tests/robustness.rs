@@ -21,10 +21,19 @@ fn check(s: Result<Structure, stewart_climb::ClimbError>, robot: &Robot) {
     if s.length() > 4.0 {
         return;
     }
-    let cfg = ClimbConfig { record: false, ..ClimbConfig::default() };
+    let cfg = ClimbConfig {
+        record: false,
+        ..ClimbConfig::default()
+    };
     if let Ok(run) = climb(&s, robot, &cfg) {
         let m = run.summary;
-        for v in [m.climbed_length_m, m.duration_s, m.max_centering_error_m, m.rms_centering_error_m, m.min_clearance_m] {
+        for v in [
+            m.climbed_length_m,
+            m.duration_s,
+            m.max_centering_error_m,
+            m.rms_centering_error_m,
+            m.min_clearance_m,
+        ] {
             assert!(v.is_finite(), "{m:?}");
         }
     }

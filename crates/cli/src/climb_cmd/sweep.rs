@@ -1,6 +1,6 @@
 //! `stewart climb sweep`: random palms of the envelope, climbed in parallel.
 
-use super::{progress_bar, scenario, tables};
+use super::{progress_bar, scenario};
 use crate::error::{CliError, CliResult};
 use crate::output;
 use serde_json::json;
@@ -174,6 +174,5 @@ fn csv(r: &SweepReport) -> String {
             }
         }
     }
-    let _ = tables::correction_name;
     s
 }

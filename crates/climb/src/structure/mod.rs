@@ -22,6 +22,9 @@ pub use spline::CubicSpline;
 use crate::error::ClimbError;
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
+/// Longest structure accepted, m (a climb of it takes hours of simulated time already).
+pub const MAX_LENGTH: f64 = 10_000.0;
+
 /// A tube around a centreline: the structure the robot climbs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Structure {
@@ -58,8 +61,12 @@ impl Structure {
         bark: Bark,
     ) -> Result<Structure, ClimbError> {
         let end = centerline.param_end();
-        if !(end.is_finite() && end > 0.0) {
-            return Err(ClimbError::param("structure.length", end, "must be > 0"));
+        if !(end.is_finite() && end > 0.0 && end <= MAX_LENGTH) {
+            return Err(ClimbError::param(
+                "structure.length",
+                end,
+                format!("must be in (0, {MAX_LENGTH}]"),
+            ));
         }
         let (r_min, r_max) = radius.range(end);
         if !(r_min.is_finite() && r_min > 0.0) {
