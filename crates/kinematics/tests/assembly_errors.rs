@@ -5,6 +5,7 @@ mod assembly_support;
 use assembly_support::random_instances;
 use nalgebra::Vector3;
 use proptest::prelude::*;
+use stewart_kinematics::assembly::tracker::TrackSettings;
 use stewart_kinematics::assembly::{solve_all, AllOptions, AssemblyError};
 
 #[test]
@@ -92,12 +93,37 @@ fn options_are_checked() {
             duplicate_tolerance: 0.0,
             ..AllOptions::default()
         },
+        AllOptions {
+            tracking: TrackSettings {
+                predictor_tolerance: f64::NAN,
+                ..TrackSettings::default()
+            },
+            ..AllOptions::default()
+        },
+        AllOptions {
+            tracking: TrackSettings {
+                max_steps: usize::MAX,
+                ..TrackSettings::default()
+            },
+            ..AllOptions::default()
+        },
+        AllOptions {
+            tracking: TrackSettings {
+                min_step: 0.5,
+                max_step: 0.1,
+                ..TrackSettings::default()
+            },
+            ..AllOptions::default()
+        },
     ];
     let fields = [
         "max_attempts",
         "imaginary_tolerance",
         "residual_tolerance",
         "duplicate_tolerance",
+        "tracking.predictor_tolerance",
+        "tracking.max_steps",
+        "tracking.min_step",
     ];
     for (opts, field) in bad.into_iter().zip(fields) {
         match run(opts) {

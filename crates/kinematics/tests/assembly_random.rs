@@ -151,12 +151,26 @@ fn rotate(e: &[num_complex::Complex64; 4], v: &[f64; 3]) -> [num_complex::Comple
 fn five_thousand_random_robots() {
     let opts = AllOptions::default();
     let mut attempts = 0;
+    let mut counts = [0usize; 41];
+    let mut worst_condition = 0.0f64;
     for inst in random_instances(11, 5000) {
-        check(&inst, &opts);
-        attempts += solve_all(&inst.base, &inst.platform, &inst.lengths, &opts)
-            .unwrap()
-            .attempts;
+        counts[check(&inst, &opts)] += 1;
+        let all = solve_all(&inst.base, &inst.platform, &inst.lengths, &opts).unwrap();
+        attempts += all.attempts;
+        for m in &all.real {
+            worst_condition = worst_condition.max(m.condition_number);
+        }
     }
+    eprintln!("homotopy runs: {attempts} for 5000 instances");
+    eprintln!(
+        "real modes: {:?}",
+        counts
+            .iter()
+            .enumerate()
+            .filter(|(_, &c)| c > 0)
+            .collect::<Vec<_>>()
+    );
+    eprintln!("largest condition number of a returned mode: {worst_condition:.3e}");
     assert!(
         attempts < 5000 + 100,
         "{attempts} homotopy runs for 5000 instances"

@@ -11,7 +11,7 @@ pub struct AllOptions {
     /// Seed of the random complex constants `γ` of the homotopy (one per attempt).
     pub gamma_seed: u64,
     /// Most homotopy runs, each with a new `γ`, while fewer than 40 distinct finite
-    /// solutions have been found and some path failed or two paths met (at least 1).
+    /// solutions have been found and some path failed or two paths met (1 to 100).
     pub max_attempts: usize,
     /// Track the 40 paths on rayon's thread pool instead of the calling thread.
     pub parallel: bool,
@@ -46,11 +46,11 @@ impl Default for AllOptions {
 impl AllOptions {
     /// Checks every option is in range.
     pub fn validate(&self) -> Result<(), AssemblyError> {
-        if self.max_attempts == 0 {
+        if !(1..=100).contains(&self.max_attempts) {
             return Err(AssemblyError::InvalidOption {
                 field: "max_attempts",
-                value: 0.0,
-                why: "must be at least 1",
+                value: self.max_attempts as f64,
+                why: "must lie between 1 and 100",
             });
         }
         for (field, value) in [
@@ -66,6 +66,6 @@ impl AllOptions {
                 });
             }
         }
-        Ok(())
+        self.tracking.validate()
     }
 }

@@ -9,6 +9,7 @@
 //!
 //! Everything is fixed-size: a step allocates nothing.
 
+use super::error::AssemblyError;
 use super::linalg::Lu;
 use super::path::ParameterPath;
 use super::study::{evaluate, residual, Params, Patch, Point};
@@ -54,6 +55,51 @@ impl Default for TrackSettings {
             infinity_ratio: 1e-2,
             infinity_zone: 1e-4,
         }
+    }
+}
+
+impl TrackSettings {
+    /// Checks every setting is in range (all of them finite, tolerances and ratios in
+    /// `(0, 1)`, `0 < min_step < max_step ≤ 1`, `1 ≤ max_steps ≤ 10⁶`).
+    pub fn validate(&self) -> Result<(), AssemblyError> {
+        let unit = [
+            ("tracking.predictor_tolerance", self.predictor_tolerance),
+            ("tracking.corrector_tolerance", self.corrector_tolerance),
+            ("tracking.max_contraction", self.max_contraction),
+            ("tracking.infinity_ratio", self.infinity_ratio),
+            ("tracking.infinity_zone", self.infinity_zone),
+        ];
+        for (field, value) in unit {
+            if !(value > 0.0 && value < 1.0) {
+                return Err(AssemblyError::InvalidOption {
+                    field,
+                    value,
+                    why: "must lie strictly between 0 and 1",
+                });
+            }
+        }
+        if !(self.min_step > 0.0 && self.min_step < self.max_step && self.max_step <= 1.0) {
+            return Err(AssemblyError::InvalidOption {
+                field: "tracking.min_step",
+                value: self.min_step,
+                why: "must satisfy 0 < min_step < max_step <= 1",
+            });
+        }
+        if !(1..=1_000_000).contains(&self.max_steps) {
+            return Err(AssemblyError::InvalidOption {
+                field: "tracking.max_steps",
+                value: self.max_steps as f64,
+                why: "must lie between 1 and 1e6",
+            });
+        }
+        if !(self.divergence_bound > 1.0 && self.divergence_bound.is_finite()) {
+            return Err(AssemblyError::InvalidOption {
+                field: "tracking.divergence_bound",
+                value: self.divergence_bound,
+                why: "must be a finite number > 1",
+            });
+        }
+        Ok(())
     }
 }
 
