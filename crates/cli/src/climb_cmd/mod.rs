@@ -175,7 +175,7 @@ fn single(a: &RunArgs) -> CliResult {
         )?;
     }
     if a.json {
-        print!("{}", output::json_string(&summary)?);
+        emit(&output::json_string(&summary)?);
     } else {
         print_summary(&loaded.name, &run.summary);
     }
@@ -183,8 +183,11 @@ fn single(a: &RunArgs) -> CliResult {
 }
 
 fn print_summary(name: &str, s: &stewart_climb::Summary) {
-    println!("climb {name}: {}", s.stop_reason.as_str());
-    println!(
+    use std::fmt::Write;
+    let mut out = String::new();
+    let _ = writeln!(out, "climb {name}: {}", s.stop_reason.as_str());
+    let _ = writeln!(
+        out,
         "  climbed {:.3} m of {:.3} m (reached top: {}) in {} semicycles, {} steps",
         s.climbed_length_m,
         s.structure_length_m,
@@ -192,28 +195,43 @@ fn print_summary(name: &str, s: &stewart_climb::Summary) {
         s.semicycles,
         s.steps
     );
-    println!(
+    let _ = writeln!(
+        out,
         "  duration {:.1} s, mean speed {:.3} m/min",
         s.duration_s, s.mean_speed_m_per_min
     );
-    println!(
+    let _ = writeln!(
+        out,
         "  centring error: max {:.2} mm, RMS {:.2} mm (at clamping: max {:.2} mm)",
         s.max_centering_error_m * 1e3,
         s.rms_centering_error_m * 1e3,
         s.max_clamp_centering_error_m * 1e3
     );
-    println!(
+    let _ = writeln!(
+        out,
         "  clearance: rings {:.1} mm, legs {:.1} mm; largest ring tilt {:.2} deg",
         s.min_clearance_m * 1e3,
         s.min_leg_clearance_m * 1e3,
         s.max_tilt_deg
     );
-    println!(
+    let _ = writeln!(
+        out,
         "  stroke violations {}, singular configurations {}, FK failures {}, worst condition number {:.2}",
         s.stroke_violations, s.singular_configurations, s.fk_failures, s.max_condition_number
     );
-    println!(
+    let _ = writeln!(
+        out,
         "  lost echoes {}, corrections with fewer than three echoes {}",
         s.lost_echoes, s.correction_fallbacks
     );
+    emit(&out);
+}
+
+/// Writes `text` to stdout; a closed pipe (`stewart climb | head`) is not an error worth a
+/// panic, so write errors are ignored.
+fn emit(text: &str) {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    let _ = stdout.write_all(text.as_bytes());
+    let _ = stdout.flush();
 }

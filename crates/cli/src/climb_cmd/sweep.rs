@@ -73,20 +73,24 @@ pub fn run(a: &SweepArgs) -> CliResult {
         )?;
     }
     if a.json {
-        print!("{}", output::json_string(&doc)?);
+        super::emit(&output::json_string(&doc)?);
     } else {
-        println!(
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
             "sweep of {} random palms (seeds {}..{}): {:.2} % reached the top",
             report.runs.len(),
             a.first_seed,
             end,
             100.0 * report.success_rate
         );
-        println!(
+        let _ = writeln!(
+            out,
             "  collisions {}, stroke violations {}, FK failures {}",
             report.collisions, report.stroke_violations, report.fk_failures
         );
-        println!(
+        let _ = writeln!(
+            out,
             "  worst: clearance {:.1} mm, centring error {:.2} mm (RMS {:.2} mm), condition number {:.2}, speed {:.3} m/min",
             report.worst_min_clearance_m * 1e3,
             report.worst_max_centering_error_m * 1e3,
@@ -95,12 +99,13 @@ pub fn run(a: &SweepArgs) -> CliResult {
             report.slowest_speed_m_per_min
         );
         for r in &report.runs {
-            match &r.outcome {
-                Ok(s) if s.reached_top => {}
-                Ok(s) => println!("  seed {}: {}", r.seed, s.stop_reason.as_str()),
-                Err(e) => println!("  seed {}: {e}", r.seed),
-            }
+            let _ = match &r.outcome {
+                Ok(s) if s.reached_top => Ok(()),
+                Ok(s) => writeln!(out, "  seed {}: {}", r.seed, s.stop_reason.as_str()),
+                Err(e) => writeln!(out, "  seed {}: {e}", r.seed),
+            };
         }
+        super::emit(&out);
     }
     Ok(())
 }

@@ -1,0 +1,129 @@
+//! The climb's figures: per-step records and the summary.
+
+use super::truth::{index, Sim};
+use crate::planner::PlannedStep;
+use crate::report::{ClimbRun, PoseRow, StopReason, Summary};
+use crate::rings::{free_pose, Ring};
+use nalgebra::{Isometry3, Vector3};
+use stewart_kinematics::conditioning;
+
+/// Running figures.
+#[derive(Debug, Default)]
+pub(super) struct Tally {
+    pub(super) steps: usize,
+    pub(super) centring_sum2: f64,
+    pub(super) centring_max: f64,
+    pub(super) clamp_centring_max: f64,
+    pub(super) min_clearance: f64,
+    pub(super) min_leg_clearance: f64,
+    pub(super) max_tilt: f64,
+    pub(super) max_condition: f64,
+    pub(super) max_s: [f64; 2],
+    pub(super) stroke_violations: usize,
+    pub(super) singular: usize,
+    pub(super) lost_echoes: usize,
+    pub(super) fallbacks: usize,
+}
+
+impl Sim<'_> {
+    pub(super) fn record_step(
+        &mut self,
+        moving: Ring,
+        semicycle: usize,
+        step: usize,
+        estimate: &Isometry3<f64>,
+        clearance: f64,
+        planned: &PlannedStep,
+    ) {
+        let mi = index(moving);
+        let pr = self
+            .s
+            .project(&self.world[mi].translation.vector, self.hint[mi]);
+        self.hint[mi] = pr.u;
+        let centring = pr.distance;
+        self.tally.centring_sum2 += centring * centring;
+        self.tally.centring_max = self.tally.centring_max.max(centring);
+        let axis = self.world[mi].rotation * Vector3::z();
+        let tilt = axis.dot(&pr.tangent).clamp(-1.0, 1.0).acos();
+        self.tally.max_tilt = self.tally.max_tilt.max(tilt);
+        for r in [Ring::One, Ring::Two] {
+            let s = self.arc(r);
+            let m = &mut self.tally.max_s[index(r)];
+            *m = m.max(s);
+        }
+        if self.cfg.record {
+            let ci = index(moving.other());
+            let est_world = self.world[ci] * free_pose(moving.other(), estimate);
+            self.poses.push(PoseRow {
+                time: self.time,
+                semicycle,
+                step,
+                moving,
+                ring1: self.world[0],
+                ring2: self.world[1],
+                estimate: est_world,
+                ring1_s: self.arc(Ring::One),
+                ring2_s: self.arc(Ring::Two),
+                centering_error: centring,
+                clearance,
+                commanded: planned.lengths,
+                delta: planned.delta,
+                correction: planned.correction.method,
+            });
+        }
+    }
+
+    pub(super) fn finish(mut self, reason: StopReason) -> ClimbRun {
+        self.log(format!("stopped: {}", reason.as_str()));
+        let t = &self.tally;
+        let top = self.s.length() - self.cfg.top_margin;
+        let highest = t.max_s[1].max(self.arc(Ring::Two));
+        let reached_top = highest >= top - 1e-9;
+        let max_up = highest - self.start_s[1];
+        let cond_now = conditioning(&self.robot.geometry, &self.kinematic).condition_number;
+        let summary = Summary {
+            reached_top,
+            structure_length_m: self.s.length(),
+            climbed_length_m: max_up,
+            cycles: self.semicycles / 2,
+            semicycles: self.semicycles,
+            duration_s: self.time,
+            mean_speed_m_per_min: if self.time > 0.0 {
+                max_up / self.time * 60.0
+            } else {
+                0.0
+            },
+            max_centering_error_m: t.centring_max,
+            rms_centering_error_m: if t.steps > 0 {
+                (t.centring_sum2 / t.steps as f64).sqrt()
+            } else {
+                0.0
+            },
+            min_clearance_m: t.min_clearance,
+            stroke_violations: t.stroke_violations,
+            singular_configurations: t.singular,
+            fk_failures: self.fk_failures,
+            max_condition_number: t.max_condition.max(cond_now),
+            stop_reason: reason,
+            steps: t.steps,
+            min_leg_clearance_m: t.min_leg_clearance,
+            max_tilt_deg: t.max_tilt.to_degrees(),
+            max_clamp_centering_error_m: t.clamp_centring_max,
+            lost_echoes: t.lost_echoes,
+            correction_fallbacks: t.fallbacks,
+            turned_deg: self.turned[0].min(self.turned[1]).to_degrees(),
+            descended_length_m: if self.cfg.descend {
+                (t.max_s[0] - self.arc(Ring::One)).max(0.0)
+            } else {
+                0.0
+            },
+            structure_min_bend_radius_m: self.s.min_bend_radius(),
+        };
+        ClimbRun {
+            summary,
+            commands: self.commands,
+            poses: self.poses,
+            events: self.events,
+        }
+    }
+}

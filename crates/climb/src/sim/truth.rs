@@ -1,0 +1,288 @@
+//! The simulator's truth: installation, actuators, encoders, rangers, clamps and the
+//! clearance along every move.
+
+use super::score::Tally;
+use crate::clearance::{leg_clearance, ring_clearance};
+use crate::config::ClimbConfig;
+use crate::error::ClimbError;
+use crate::report::{CommandRow, Event, PoseRow};
+use crate::rings::{world_poses, Ring};
+use crate::robot::Robot;
+use crate::sensor::{measure_ring, Echo};
+use crate::structure::Structure;
+use crate::trajectory::SyncMove;
+use nalgebra::Isometry3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use stewart_kinematics::{fk, leg_lengths, LegLimits};
+
+pub(super) struct Sim<'a> {
+    pub(super) s: &'a Structure,
+    pub(super) robot: &'a Robot,
+    pub(super) cfg: &'a ClimbConfig,
+    pub(super) limits: LegLimits,
+    pub(super) rng: ChaCha8Rng,
+    // Truth.
+    pub(super) world: [Isometry3<f64>; 2],
+    pub(super) hint: [f64; 2],
+    pub(super) kinematic: Isometry3<f64>,
+    pub(super) actual: [f64; 6],
+    pub(super) commanded: [f64; 6],
+    pub(super) clamped: [bool; 2],
+    pub(super) time: f64,
+    pub(super) start_s: [f64; 2],
+    // Output.
+    pub(super) tally: Tally,
+    pub(super) semicycles: usize,
+    pub(super) fk_failures: usize,
+    pub(super) turned: [f64; 2],
+    pub(super) commands: Vec<CommandRow>,
+    pub(super) poses: Vec<PoseRow>,
+    pub(super) events: Vec<Event>,
+}
+
+pub(super) fn index(r: Ring) -> usize {
+    match r {
+        Ring::One => 0,
+        Ring::Two => 1,
+    }
+}
+
+impl<'a> Sim<'a> {
+    pub(super) fn install(
+        s: &'a Structure,
+        robot: &'a Robot,
+        cfg: &'a ClimbConfig,
+    ) -> Result<Self, ClimbError> {
+        let g = &robot.geometry;
+        let limits = robot.limits()?;
+        let w1 = s.frame_at(0.0);
+        let h0 = g.home_pose().translation.vector.z;
+        let u2 = s.param_at(h0);
+        let w2 = s.frame_at(u2);
+        let kinematic = w1.inverse() * w2;
+        let lengths = leg_lengths(g, &kinematic);
+        if !lengths.iter().all(|&l| limits.contains(l)) {
+            return Err(ClimbError::Installation(format!(
+                "the structure bends too much at its foot: leg lengths {lengths:.3?} leave the stroke [{}, {}]",
+                limits.min, limits.max
+            )));
+        }
+        let mut sim = Sim {
+            s,
+            robot,
+            cfg,
+            limits,
+            rng: ChaCha8Rng::seed_from_u64(cfg.seed),
+            world: [w1, w2],
+            hint: [0.0, u2],
+            kinematic,
+            actual: lengths,
+            commanded: lengths,
+            clamped: [true, true],
+            time: 0.0,
+            start_s: [0.0, s.arc_length(u2)],
+            tally: Tally {
+                max_s: [0.0, s.arc_length(u2)],
+                min_clearance: f64::INFINITY,
+                min_leg_clearance: f64::INFINITY,
+                ..Tally::default()
+            },
+            semicycles: 0,
+            fk_failures: 0,
+            turned: [0.0; 2],
+            commands: Vec::new(),
+            poses: Vec::new(),
+            events: Vec::new(),
+        };
+        for r in [Ring::One, Ring::Two] {
+            let c = sim.ring_clearance(r);
+            if c < 0.0 {
+                return Err(ClimbError::Installation(format!(
+                    "ring {} does not fit around the structure (clearance {c:.4} m)",
+                    r.number()
+                )));
+            }
+        }
+        let legs = leg_clearance(s, g, &w1, &w2, robot.leg_radius, u2 / 2.0);
+        sim.tally.min_leg_clearance = legs;
+        if legs < 0.0 {
+            return Err(ClimbError::Installation(format!(
+                "the legs touch the structure (clearance {legs:.4} m)"
+            )));
+        }
+        if cfg.record {
+            sim.commands.push(CommandRow {
+                time: 0.0,
+                clamped: sim.clamped,
+                lengths,
+            });
+        }
+        Ok(sim)
+    }
+
+    pub(super) fn log(&mut self, message: String) {
+        self.events.push(Event {
+            time: self.time,
+            semicycle: self.semicycles,
+            message,
+        });
+    }
+
+    pub(super) fn ring_clearance(&mut self, r: Ring) -> f64 {
+        let i = index(r);
+        let (c, u) = ring_clearance(self.s, &self.world[i], &self.robot.ring, self.hint[i]);
+        self.hint[i] = u;
+        self.tally.min_clearance = self.tally.min_clearance.min(c);
+        c
+    }
+
+    pub(super) fn arc(&self, r: Ring) -> f64 {
+        self.s.arc_length(self.hint[index(r)])
+    }
+
+    pub(super) fn read_encoders(&mut self) -> [f64; 6] {
+        let e = self.robot.encoders;
+        std::array::from_fn(|i| {
+            let n: f64 = StandardNormal.sample(&mut self.rng);
+            let mut v = self.actual[i] + e.noise_sigma * n;
+            if e.resolution > 0.0 {
+                v = (v / e.resolution).round() * e.resolution;
+            }
+            v
+        })
+    }
+
+    pub(super) fn sense(&mut self, r: Ring) -> [Echo; 3] {
+        let i = index(r);
+        let echoes = measure_ring(
+            self.s,
+            &self.world[i],
+            &self.robot.rangers,
+            self.hint[i],
+            &mut self.rng,
+        );
+        self.tally.lost_echoes += echoes.iter().filter(|e| e.range().is_none()).count();
+        echoes
+    }
+
+    /// Truth: executes a move of the actuators to `target` while `moving` is free. Returns
+    /// `false` on a collision, and the smallest ring clearance along the move.
+    pub(super) fn execute(&mut self, moving: Ring, target: &[f64; 6]) -> (bool, f64) {
+        let d = self.robot.drive;
+        let mv = SyncMove::plan(
+            &self.commanded,
+            target,
+            d.max_velocity,
+            d.max_acceleration,
+            d.control_rate_hz,
+        );
+        if !target.iter().all(|&l| self.limits.contains(l)) {
+            self.tally.stroke_violations += 1;
+        }
+        if self.cfg.record {
+            for k in 1..=mv.ticks() {
+                let time = self.time + k as f64 / d.control_rate_hz;
+                self.commands.push(CommandRow {
+                    time,
+                    clamped: self.clamped,
+                    lengths: mv.at_tick(k),
+                });
+            }
+        }
+        let clamped = moving.other();
+        let (ci, mi) = (index(clamped), index(moving));
+        let n = ((mv.travel() / self.cfg.clearance_step).ceil() as usize).max(1);
+        let from = self.commanded;
+        let mut ok = true;
+        let mut step_clearance = f64::INFINITY;
+        for j in 1..=n {
+            let f = j as f64 / n as f64;
+            let mut lengths: [f64; 6] =
+                std::array::from_fn(|i| from[i] + (target[i] - from[i]) * f);
+            if j == n {
+                let sigma = d.tracking_sigma;
+                for l in &mut lengths {
+                    let e: f64 = StandardNormal.sample(&mut self.rng);
+                    *l += sigma * e;
+                }
+                if !lengths.iter().all(|&l| self.limits.contains(l)) {
+                    self.tally.stroke_violations += 1;
+                }
+                self.actual = lengths;
+            }
+            self.kinematic = true_pose(&self.robot.geometry, &lengths, &self.kinematic);
+            let (w1, w2) = world_poses(clamped, &self.world[ci], &self.kinematic);
+            self.world = [w1, w2];
+            let c = self.ring_clearance(moving);
+            step_clearance = step_clearance.min(c);
+            let legs = leg_clearance(
+                self.s,
+                &self.robot.geometry,
+                &w1,
+                &w2,
+                self.robot.leg_radius,
+                self.hint[mi],
+            );
+            self.tally.min_leg_clearance = self.tally.min_leg_clearance.min(legs);
+            if c < 0.0 || legs < 0.0 {
+                ok = false;
+                break;
+            }
+        }
+        self.commanded = *target;
+        self.time += mv.duration();
+        (ok, step_clearance)
+    }
+
+    pub(super) fn swap_clamps(&mut self, moving: Ring) {
+        let d = self.robot.drive;
+        let ticks = (d.clamp_swap_s * d.control_rate_hz).round() as usize;
+        let both = [true, true];
+        let after = [moving == Ring::One, moving == Ring::Two];
+        if self.cfg.record {
+            for k in 1..=ticks {
+                let time = self.time + k as f64 / d.control_rate_hz;
+                let clamped = if k < ticks { both } else { after };
+                self.commands.push(CommandRow {
+                    time,
+                    clamped,
+                    lengths: self.commanded,
+                });
+            }
+        }
+        self.time += ticks as f64 / d.control_rate_hz;
+        self.clamped = after;
+        // The newly clamped ring's static clearance counts too.
+        self.ring_clearance(moving);
+    }
+}
+
+/// The truth's forward kinematics: the exact pose of the achieved lengths, from the
+/// previous pose (the motion is continuous, so this is the assembly mode the robot is in).
+fn true_pose(
+    g: &stewart_kinematics::Geometry,
+    lengths: &[f64; 6],
+    previous: &Isometry3<f64>,
+) -> Isometry3<f64> {
+    let opts = fk::NewtonOptions {
+        tolerance: 1e-13,
+        max_iterations: 50,
+    };
+    match fk::newton(g, lengths, previous, &opts) {
+        Ok(s) => s.pose,
+        // Rounding floor just above the tolerance: accept the looser solve.
+        Err(_) => fk::newton(
+            g,
+            lengths,
+            previous,
+            &fk::NewtonOptions {
+                tolerance: 1e-9,
+                max_iterations: 100,
+            },
+        )
+        .map(|s| s.pose)
+        .unwrap_or(*previous),
+    }
+}
