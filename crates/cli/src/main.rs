@@ -43,7 +43,20 @@ enum Command {
     Bench(bench_cmd::BenchArgs),
 }
 
+/// Restores the default action of SIGPIPE, as Unix command-line tools have it: a reader
+/// that closes the pipe early (`stewart fk --batch F | head`) ends the process quietly
+/// instead of making every later write fail with a panic.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_DFL at start-up, before any thread
+    // exists, has no preconditions.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    restore_sigpipe();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
