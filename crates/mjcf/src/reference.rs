@@ -34,7 +34,7 @@ pub struct ReferenceOptions {
 }
 
 impl Default for ReferenceOptions {
-    /// Seed 5, 20 poses, 10 states per base, 0.5 s trajectories integrated at 1 ms and
+    /// Seed 5, 20 poses, 10 states per base, 0.5 s trajectories integrated at 2 ms and
     /// sampled every 10 ms.
     fn default() -> Self {
         ReferenceOptions {
@@ -42,7 +42,7 @@ impl Default for ReferenceOptions {
             poses: 20,
             states: 10,
             duration: 0.5,
-            dt: 1e-3,
+            dt: 2e-3,
             sample_interval: 1e-2,
         }
     }
