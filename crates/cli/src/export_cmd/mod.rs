@@ -62,16 +62,16 @@ struct MjcfArgs {
     #[arg(long, value_enum, default_value = "position")]
     actuators: ActuatorKind,
     /// Position servo stiffness, N/m (default: a 20 Hz servo for the moving mass).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     kp: Option<f64>,
     /// Position servo damping, N·s/m (default: critical damping with the default kp).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     kv: Option<f64>,
     /// How ring 1 is held.
     #[arg(long, value_enum, default_value = "fixed")]
     base: BaseKind,
     /// Integration time step of the model, s.
-    #[arg(long, default_value_t = DEFAULT_TIMESTEP)]
+    #[arg(long, default_value_t = DEFAULT_TIMESTEP, allow_hyphen_values = true)]
     timestep: f64,
     /// Also write our reference numbers (IK, accelerations, trajectories on both bases)
     /// for a cross-check to this JSON file.
@@ -87,7 +87,7 @@ struct MjcfArgs {
     #[arg(long, default_value_t = ReferenceOptions::default().states)]
     states: usize,
     /// Length of the reference trajectories, s.
-    #[arg(long, default_value_t = ReferenceOptions::default().duration)]
+    #[arg(long, default_value_t = ReferenceOptions::default().duration, allow_hyphen_values = true)]
     duration: f64,
 }
 
