@@ -78,11 +78,5 @@ pub(super) fn condition_number(
     for c in 3..6 {
         jac.column_mut(c).scale_mut(1.0 / l);
     }
-    let sv = jac.singular_values();
-    let (max, min) = (sv.max(), sv.min());
-    if min > 0.0 && max.is_finite() {
-        max / min
-    } else {
-        f64::INFINITY
-    }
+    crate::condition_number(&jac)
 }
