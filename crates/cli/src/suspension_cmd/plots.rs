@@ -204,6 +204,7 @@ pub fn rms_bars(path: &Path, runs: &[(ControllerKind, &Run)]) -> CliResult<()> {
                 })
                 .x_desc("controller")
                 .y_desc(*ylabel)
+                .y_label_formatter(&|v| format!("{v}"))
                 .draw()
                 .map_err(plot_error)?;
             for (i, (b, r)) in values.iter().enumerate() {
@@ -294,13 +295,14 @@ pub fn spectrum(path: &Path, run: &Run, sys: &System) -> CliResult<()> {
             )
             .margin(14)
             .x_label_area_size(40)
-            .y_label_area_size(80)
+            .y_label_area_size(90)
             .build_cartesian_2d(0.0..1.0, (lo..hi).log_scale())
             .map_err(plot_error)?;
         chart
             .configure_mesh()
             .x_desc("frequency (Hz)")
             .y_desc("PSD (m²/Hz)")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()
             .map_err(plot_error)?;
         for (k, (name, color)) in AXES.iter().enumerate() {
