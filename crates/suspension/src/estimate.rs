@@ -96,6 +96,19 @@ pub fn extrapolate(h: &History, window: usize, t: f64) -> Option<BaseEstimate> {
 
 /// Constant-acceleration Kalman filter of one coordinate: state `[x, ẋ, ẍ]`, white jerk
 /// of spectral density `q`, measurements of `x` with variance `r`.
+///
+/// ```
+/// use stewart_suspension::estimate::AxisFilter;
+/// // Noise-free samples of x = 0.5 t² at 100 Hz: the filter locks onto ẋ = t and ẍ = 1.
+/// let mut f = AxisFilter::new(0.0, [1e-3, 1.0, 1.0], 1e-2, 1e-12);
+/// for k in 1..=300 {
+///     let t = k as f64 * 0.01;
+///     f.propagate(0.01);
+///     f.update(0.5 * t * t);
+/// }
+/// let s = f.state();
+/// assert!((s[1] - 3.0).abs() < 1e-3 && (s[2] - 1.0).abs() < 1e-2, "{s}");
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AxisFilter {
     x: Vector3<f64>,

@@ -4,6 +4,50 @@
 //! pretension stabilizing cables; a Gough–Stewart platform under it stabilizes the
 //! receivers against the wind-driven motion of the car. The two platforms are coupled
 //! through the legs: the actuator forces that hold the receivers push back on the car.
+//!
+//! * [`config`]: the scenario's sections; [`build::build`] turns a scenario into a
+//!   [`model::Model`] with its cables cut, its design equilibrium and its modes.
+//! * [`dynamics`]: forward dynamics of the 14 bodies (car, platform, six cylinders and
+//!   rods in Euler parameters, seed eq. 4 joints) with the legs block-eliminated
+//!   ([`leg`]); [`integrator`]: RK4 with projection; [`statics`], [`modal`].
+//! * [`cable`], [`wind`], [`sensor`], [`estimate`], [`controller`]: the environment, the
+//!   sensing and the controllers `none`, `pd`, `pd-predict`, `kalman`.
+//! * [`sim::simulate`]: a run with its [`metrics::Summary`] and time series.
+//!
+//! ```
+//! use stewart_kinematics::{Geometry, HexRings, LegLimits};
+//! use stewart_suspension::build::build;
+//! use stewart_suspension::config::{ControllerKind, Scenario};
+//! use stewart_suspension::sim::{simulate, RunOptions};
+//!
+//! // The built-in reference scenario, its sections read with serde.
+//! let t: toml::Table = include_str!("../../../scenarios/fast-feed.toml").parse().unwrap();
+//! let get = |k: &str| t[k].clone();
+//! let rings = HexRings { base_radius: 3.0, platform_radius: 1.6,
+//!                        base_half_angle_deg: 10.0, platform_half_angle_deg: 10.0 };
+//! let scenario = Scenario {
+//!     geometry: Geometry::hexagonal(&rings, Some(LegLimits::new(2.3, 4.1).unwrap())).unwrap(),
+//!     environment: get("environment").try_into().unwrap(),
+//!     car: get("car").try_into().unwrap(),
+//!     platform: get("platform").try_into().unwrap(),
+//!     mount: get("mount").try_into().unwrap(),
+//!     legs: get("legs").try_into().unwrap(),
+//!     cables: get("cables").try_into().unwrap(),
+//!     wind: get("wind").try_into().unwrap(),
+//!     sensor: get("sensor").try_into().unwrap(),
+//!     actuator: get("actuator").try_into().unwrap(),
+//!     control: get("control").try_into().unwrap(),
+//!     simulation: get("simulation").try_into().unwrap(),
+//!     base_motion: None,
+//! };
+//! let system = build(&scenario).unwrap();
+//! let f1 = system.modes.frequencies[0];
+//! assert!((0.1..=0.3).contains(&f1), "lowest natural frequency {f1} Hz");
+//! let opts = RunOptions { controller: ControllerKind::Kalman, duration: 1.0, seed: 1, settle: 0.0 };
+//! let run = simulate(&system, &opts, &mut |_| {}).unwrap();
+//! assert!(run.summary.meets_spec);
+//! assert_eq!(run.summary.slack_events, 0);
+//! ```
 pub mod body;
 pub mod cable;
 pub mod dynamics;

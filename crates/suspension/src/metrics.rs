@@ -4,6 +4,14 @@
 use serde::Serialize;
 
 /// Running RMS and peak of a non-negative magnitude.
+///
+/// ```
+/// use stewart_suspension::metrics::RmsPeak;
+/// let mut m = RmsPeak::default();
+/// for x in [3.0, 4.0] { m.add(x); }
+/// assert_eq!(m.peak(), 4.0);
+/// assert!((m.rms() - 12.5f64.sqrt()).abs() < 1e-15);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RmsPeak {
     sum_sq: f64,

@@ -20,6 +20,14 @@ pub struct EndStops {
 
 impl EndStops {
     /// Force of the stops at length `l` (positive extends the leg), N.
+    ///
+    /// ```
+    /// use stewart_suspension::model::EndStops;
+    /// let s = EndStops { min: 2.3, max: 4.1, stiffness: 1e7 };
+    /// assert_eq!(s.force(3.0), 0.0);
+    /// assert!((s.force(4.1001) + 1e3).abs() < 1e-6);
+    /// assert!(s.force(2.2) > 0.0);
+    /// ```
     #[inline]
     pub fn force(&self, l: f64) -> f64 {
         if l > self.max {

@@ -6,6 +6,15 @@ use std::f64::consts::PI;
 
 /// `r(t) = r₀ + a sin(2πft)`, `R(t) = R₀ exp(θ̂ sin(2πft))` with `θ` a fixed rotation
 /// vector about the car's body axes.
+///
+/// ```
+/// use nalgebra::{Isometry3, Vector3};
+/// use stewart_suspension::motion::BaseMotion;
+/// let m = BaseMotion { center: Isometry3::identity(), amplitude: Vector3::new(0.5, 0.0, 0.0),
+///                      rotation: Vector3::zeros(), frequency: 0.2 };
+/// let k = m.at(1.25); // a quarter period: at the crest, at rest
+/// assert!((k.state.position.x - 0.5).abs() < 1e-12 && k.state.velocity.norm() < 1e-12);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BaseMotion {
     /// The car's pose at `sin = 0`.

@@ -86,6 +86,12 @@ impl BaseSensor {
 }
 
 /// An encoder reading: `l` rounded to the resolution (exact when it is zero).
+///
+/// ```
+/// use stewart_suspension::sensor::encoder;
+/// assert!((encoder(3.2000004, 1e-6) - 3.2).abs() < 1e-12);
+/// assert_eq!(encoder(3.2000004, 0.0), 3.2000004);
+/// ```
 #[inline]
 pub fn encoder(l: f64, resolution: f64) -> f64 {
     if resolution > 0.0 {

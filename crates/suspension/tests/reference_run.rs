@@ -37,12 +37,25 @@ fn fast_feed_reaches_its_targets() {
         );
         assert_eq!(s.slack_events, 0, "{}: a cable went slack", s.controller);
         assert!(s.min_cable_tension_n > 0.0);
-        assert!(s.energy_drift_relative.unwrap() < 1e-6, "{}: energy balance {:?}", s.controller, s.energy_drift_relative);
+        assert!(
+            s.energy_drift_relative.unwrap() < 1e-6,
+            "{}: energy balance {:?}",
+            s.controller,
+            s.energy_drift_relative
+        );
         assert_eq!(s.force_saturation_steps, 0, "{}", s.controller);
     }
     // The reference wind moves the uncontrolled car about 0.5 m and 3 degrees at peak.
-    assert!((0.4..=0.6).contains(&none.base.peak_position_m), "{}", none.base.peak_position_m);
-    assert!((2.5..=3.5).contains(&none.base.peak_orientation_deg), "{}", none.base.peak_orientation_deg);
+    assert!(
+        (0.4..=0.6).contains(&none.base.peak_position_m),
+        "{}",
+        none.base.peak_position_m
+    );
+    assert!(
+        (2.5..=3.5).contains(&none.base.peak_orientation_deg),
+        "{}",
+        none.base.peak_orientation_deg
+    );
     assert!(none.max_constraint_drift_m < 1e-9);
     // The paper's controller meets the specification; prediction helps; ours is better.
     assert!(predict.meets_spec, "{:?}", predict.platform);
