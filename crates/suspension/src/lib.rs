@@ -48,6 +48,8 @@
 //! assert!(run.summary.meets_spec);
 //! assert_eq!(run.summary.slack_events, 0);
 //! ```
+#![warn(missing_docs)]
+
 pub mod body;
 pub mod cable;
 pub mod dynamics;
