@@ -62,11 +62,12 @@ impl Mechanism {
         }
         if let Base::Springs(springs) = self.model().base() {
             let base = sys.body_state(q, None, BASE_BODY);
-            let pose = self.base_pose(q).unwrap_or_else(|_| Isometry3::identity());
+            let a = rotation_matrix(&base.p);
             let com = self.model().masses().base.com;
             for s in &springs.springs {
-                let (_, force) = s.force_on_base(&pose);
-                add(BASE_BODY, point_force(&base, &(s.attachment - com), &force));
+                let arm = s.attachment - com;
+                let force = s.force_at(&(base.r + a * arm));
+                add(BASE_BODY, point_force(&base, &arm, &force));
             }
         }
         out

@@ -24,15 +24,20 @@ impl Spring {
     /// The force of the spring on ring 1 at `base` (the ring-1 pose), with the world
     /// point where it acts: `F = k (ℓ − ℓ₀) d / ℓ`, `d` from the attachment to the anchor.
     pub fn force_on_base(&self, base: &Isometry3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        let p = base * nalgebra::Point3::from(self.attachment);
-        let d = self.anchor - p.coords;
+        let p = (base * nalgebra::Point3::from(self.attachment)).coords;
+        (p, self.force_at(&p))
+    }
+
+    /// The force of the spring on ring 1 when its moving end is at the world point `p`
+    /// (zero when both ends coincide and the direction is undefined).
+    pub fn force_at(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        let d = self.anchor - p;
         let len = d.norm();
-        let force = if len > 0.0 {
+        if len > 0.0 {
             d * (self.stiffness * (len - self.rest_length) / len)
         } else {
             Vector3::zeros()
-        };
-        (p.coords, force)
+        }
     }
 }
 

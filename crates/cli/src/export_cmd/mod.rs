@@ -178,8 +178,26 @@ fn check(option: &str, value: f64, min: f64, inclusive: bool) -> CliResult {
     }
 }
 
+/// Largest number of reference poses or states.
+const MAX_CASES: usize = 1000;
+/// Longest reference trajectory, s.
+const MAX_DURATION: f64 = 10.0;
+
 fn write_reference(args: &MjcfArgs, model: &Model, path: &Path) -> CliResult {
     check("--duration", args.duration, 0.0, false)?;
+    if args.duration > MAX_DURATION {
+        return Err(CliError::input(format!(
+            "--duration = {} must be at most {MAX_DURATION} s",
+            args.duration
+        )));
+    }
+    for (option, n) in [("--poses", args.poses), ("--states", args.states)] {
+        if n > MAX_CASES {
+            return Err(CliError::input(format!(
+                "{option} = {n} must be at most {MAX_CASES}"
+            )));
+        }
+    }
     check("--timestep", args.timestep, 0.0, false)?;
     let options = ReferenceOptions {
         seed: args.seed,
