@@ -162,10 +162,10 @@ impl Controller {
     /// geometry (used by `kalman`): `F⁰(t) = F⁰ + F_W(now) − F_W(home)`, with `F_W` the
     /// forces of [`PlatformLoad::leg_forces`].
     pub fn with_load_feedforward(mut self, load: PlatformLoad) -> Self {
-        let rel0 = self.relative_target(&self.estimate_or_target());
+        let rel0 = self.relative_target(&self.latest_measured_pose());
         let base = load.leg_forces(
             &self.geometry,
-            &self.ring1(&self.estimate_or_target()),
+            &self.ring1(&self.latest_measured_pose()),
             &rel0,
         );
         if let Some(b) = base {
@@ -175,7 +175,7 @@ impl Controller {
         self
     }
 
-    fn estimate_or_target(&self) -> Isometry3<f64> {
+    fn latest_measured_pose(&self) -> Isometry3<f64> {
         self.history
             .newest(0)
             .map(|s| s.pose)

@@ -71,6 +71,7 @@ pub mod controller;
 pub mod estimate;
 pub mod history;
 pub mod metrics;
+pub mod monitor;
 pub mod sensor;
 pub mod sim;
 pub mod spectrum;

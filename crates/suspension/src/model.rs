@@ -94,6 +94,13 @@ impl Model {
         (car * self.mount).inverse() * platform * self.ring2
     }
 
+    /// Joint-to-joint actuator lengths `C_i = |B_i − A_i|` (seed eq. 3), m.
+    pub fn leg_lengths(&self, car: &Snapshot, plat: &Snapshot) -> [f64; 6] {
+        std::array::from_fn(|i| {
+            (plat.point(&self.legs[i].platform) - car.point(&self.legs[i].base)).norm()
+        })
+    }
+
     /// Total mass of the system, kg.
     pub fn total_mass(&self) -> f64 {
         let legs = self
@@ -129,9 +136,4 @@ impl Model {
             }
         })
     }
-}
-
-/// Snapshots of both bodies of a state.
-pub fn snapshots(s: &crate::state::State) -> (Snapshot, Snapshot) {
-    (s.car.snapshot(), s.platform.snapshot())
 }

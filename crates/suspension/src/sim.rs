@@ -13,7 +13,8 @@ use crate::controller::{Controller, EstimatorSettings, ServoGains};
 use crate::dynamics::{mechanical_energy, Drive};
 use crate::error::SuspensionError;
 use crate::integrator::step;
-use crate::metrics::{BaseMetrics, PlatformMetrics, RmsPeak, Summary};
+use crate::metrics::Summary;
+use crate::monitor::RunMonitor;
 use crate::motion::BaseMotion;
 use crate::sensor::{encoder, BaseSensor, PoseSample};
 use crate::state::State;
@@ -205,87 +206,40 @@ pub fn simulate(
             gravity: model.gravity,
         });
     }
-    let design_car = sys.design.car;
     let out_every = ((scn.control.rate_hz / scn.simulation.output_rate_hz).round() as usize).max(1);
     let mut records = Vec::with_capacity(steps / out_every + 2);
-    let (mut base_p, mut base_r, mut plat_p, mut plat_r) = (
-        RmsPeak::default(),
-        RmsPeak::default(),
-        RmsPeak::default(),
-        RmsPeak::default(),
-    );
-    let mut min_tension = f64::INFINITY;
-    let mut slack_events = 0;
-    let mut taut: Vec<bool> = vec![true; model.cables.len()];
-    let mut stroke: f64 = 0.0;
-    let mut max_force: f64 = 0.0;
-    let mut drift: f64 = 0.0;
     let energy_applies = matches!(drive, Drive::Suspended);
     let e0 = mechanical_energy(model, &state)
         .map(|(k, p)| k + p)
         .unwrap_or(0.0);
-    let mut worst_residual: f64 = 0.0;
-    let mut energy_scale: f64 = 0.0;
+    let mut monitor = RunMonitor::new(model.cables.len(), e0);
     let report_every = (steps / 100).max(1);
     for k in 0..steps {
         let t = k as f64 * h;
-        let car_pose = state.car.pose();
-        sensor.sample(t, &car_pose);
+        sensor.sample(t, &state.car.pose());
         while let Some(s) = sensor.deliver(t) {
             controller.measure(s);
         }
-        let (cs, ps) = (state.car.snapshot(), state.platform.snapshot());
-        let lengths: [f64; 6] = std::array::from_fn(|i| {
-            (ps.point(&model.legs[i].platform) - cs.point(&model.legs[i].base)).norm()
-        });
-        let enc: [f64; 6] =
-            std::array::from_fn(|i| encoder(lengths[i], sensor_spec.encoder_resolution_m));
+        let lengths = model.leg_lengths(&state.car.snapshot(), &state.platform.snapshot());
+        let enc = lengths.map(|l| encoder(l, sensor_spec.encoder_resolution_m));
         let act = controller.command(t, &enc, h);
         let (next, rep) = step(model, &state, t, h, &act, &wind, &drive)?;
         state = next;
-        drift = drift.max(rep.length_drift);
         let tn = t + h;
         let (cs, ps) = (state.car.snapshot(), state.platform.snapshot());
-        let mut tmin = f64::INFINITY;
-        for (i, c) in model.cables.iter().enumerate() {
-            let tension = c.state(&cs).tension;
-            tmin = tmin.min(tension);
-            let now_taut = tension > 0.0;
-            if taut[i] && !now_taut {
-                slack_events += 1;
-            }
-            taut[i] = now_taut;
-        }
-        min_tension = min_tension.min(tmin);
-        let lengths: [f64; 6] = std::array::from_fn(|i| {
-            (ps.point(&model.legs[i].platform) - cs.point(&model.legs[i].base)).norm()
-        });
-        for ((l, l0), f) in lengths
-            .iter()
-            .zip(&sys.nominal_lengths)
-            .zip(&rep.leg_forces)
-        {
-            stroke = stroke.max((l - l0).abs());
-            max_force = max_force.max(f.abs());
-        }
-        let car_pose = state.car.pose();
+        monitor.drift = monitor.drift.max(rep.length_drift);
+        let tmin = monitor.cables(model, &cs);
+        let lengths = model.leg_lengths(&cs, &ps);
+        monitor.legs(&lengths, &sys.nominal_lengths, &rep.leg_forces);
         let ring2 = model.ring2_pose(&state.platform.pose());
-        let (bo, br, bp, bang) = angle_deg(&design_car, &car_pose);
+        let (bo, br, bp, bang) = angle_deg(&sys.design.car, &state.car.pose());
         let (po, pr, pp, pang) = angle_deg(&sys.target, &ring2);
         if tn >= opts.settle - 1e-9 {
-            base_p.add(bp);
-            base_r.add(bang);
-            plat_p.add(pp);
-            plat_r.add(pang);
+            monitor.motion((bp, bang), (pp, pang));
         }
         if energy_applies && ((k + 1) % scn.simulation.energy_every == 0 || k + 1 == steps) {
             if let Some((kin, pot)) = mechanical_energy(model, &state) {
-                let e = kin + pot;
-                worst_residual = worst_residual.max((e - e0 - state.work).abs());
-                energy_scale = energy_scale
-                    .max(kin)
-                    .max((e - e0).abs())
-                    .max(state.work.abs());
+                monitor.energy(kin, pot, state.work);
             }
         }
         if (k + 1) % out_every == 0 {
@@ -306,37 +260,21 @@ pub fn simulate(
             progress((k + 1) as f64 / steps as f64);
         }
     }
-    let platform = PlatformMetrics {
-        rms_position_error_m: plat_p.rms(),
-        rms_orientation_error_deg: plat_r.rms(),
-        peak_position_error_m: plat_p.peak(),
-        peak_orientation_error_deg: plat_r.peak(),
-    };
+    let platform = monitor.platform();
     let summary = Summary {
         controller: opts.controller.name().to_string(),
         duration_s: steps as f64 * h,
-        base: BaseMetrics {
-            rms_position_m: base_p.rms(),
-            rms_orientation_deg: base_r.rms(),
-            peak_position_m: base_p.peak(),
-            peak_orientation_deg: base_r.peak(),
-        },
+        base: monitor.base(),
         meets_spec: Summary::within_spec(&platform),
         platform,
-        min_cable_tension_n: min_tension,
-        slack_events,
-        max_leg_stroke_used_m: stroke,
-        max_leg_force_n: max_force,
+        min_cable_tension_n: monitor.min_tension,
+        slack_events: monitor.slack_events,
+        max_leg_stroke_used_m: monitor.stroke,
+        max_leg_force_n: monitor.max_force,
         force_saturation_steps: controller.saturated_steps(),
         lowest_natural_frequency_hz: sys.modes.frequencies[0],
-        energy_drift_relative: if energy_applies && energy_scale > 0.0 {
-            Some(worst_residual / energy_scale)
-        } else if energy_applies {
-            Some(0.0)
-        } else {
-            None
-        },
-        max_constraint_drift_m: drift,
+        energy_drift_relative: energy_applies.then(|| monitor.energy_drift()),
+        max_constraint_drift_m: monitor.drift,
         seed: opts.seed,
         step_s: h,
     };

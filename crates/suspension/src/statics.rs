@@ -93,14 +93,16 @@ pub fn equilibrium(
     let fail = |why: String| SuspensionError::Statics(why);
     let mut car = BodyState::at_rest(car_guess);
     let mut plat = BodyState::at_rest(platform_guess);
-    let mut forces = V18::zeros();
+    // z = [δcar; δplatform; F / weight]; the displacements are applied to the iterate
+    // after every step, so only the forces part of z carries over.
+    let mut z = V18::zeros();
     let mut last = f64::INFINITY;
     for _ in 0..60 {
-        let (r0, lengths) = residual(model, &car, &plat, &forces, hold, wind, weight)
+        let (r0, lengths) = residual(model, &car, &plat, &z, hold, wind, weight)
             .ok_or_else(|| fail("a leg is degenerate at the guess".into()))?;
         let norm = r0.amax();
         if norm < 1e-12 || (norm < 1e-9 && norm >= 0.5 * last) {
-            let f: [f64; 6] = std::array::from_fn(|i| forces[12 + i] * weight);
+            let f: [f64; 6] = std::array::from_fn(|i| z[12 + i] * weight);
             return Ok(Equilibrium {
                 car: car.pose(),
                 platform: plat.pose(),
@@ -113,9 +115,9 @@ pub fn equilibrium(
         let mut jac = SMatrix::<f64, 18, 18>::zeros();
         for k in 0..18 {
             let h = 1e-6;
-            let mut zp = forces;
+            let mut zp = z;
             zp[k] += h;
-            let mut zm = forces;
+            let mut zm = z;
             zm[k] -= h;
             let (rp, _) = residual(model, &car, &plat, &zp, hold, wind, weight)
                 .ok_or_else(|| fail("a leg is degenerate".into()))?;
@@ -136,7 +138,7 @@ pub fn equilibrium(
             &dz.fixed_rows::<3>(9).into_owned(),
         );
         for k in 12..18 {
-            forces[k] += dz[k];
+            z[k] += dz[k];
         }
         if !dz.iter().all(|v| v.is_finite()) {
             return Err(fail("Newton step is not finite".into()));

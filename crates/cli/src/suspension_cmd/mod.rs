@@ -163,7 +163,7 @@ fn run_one(
         }
     };
     simulate(sys, &opts, &mut tick)
-        .map_err(|e| CliError::compute(format!("controller {}: {e}", kind.name())))
+        .map_err(|e| library_error(&format!("controller {}", kind.name()), e))
 }
 
 /// Summary JSON of one run, with the scenario's modes.
