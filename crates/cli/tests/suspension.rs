@@ -147,7 +147,13 @@ fn compare_runs_all_controllers_on_the_same_wind() {
     for c in cs {
         check_summary(c);
     }
-    for name in ["summary.json", "compare.csv", "displacement.svg", "rms.svg", "spectrum.svg"] {
+    for name in [
+        "summary.json",
+        "compare.csv",
+        "displacement.svg",
+        "rms.svg",
+        "spectrum.svg",
+    ] {
         assert!(dir.path().join(name).exists(), "{name}");
     }
     let text = stewart()
