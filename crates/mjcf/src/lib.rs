@@ -29,6 +29,8 @@
 //! assert!(mech.accelerations(&q, &v, &hold).unwrap().platform.linear.norm() < 1e-9);
 //! ```
 
+#![warn(missing_docs)]
+
 mod error;
 mod export;
 mod inertia;
