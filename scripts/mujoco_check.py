@@ -42,8 +42,8 @@ ACC_SOFT_RELATIVE = 1e-3
 # The same extrapolated to hard constraints (Richardson on (1 - d)/d from d = 0.9999 and
 # 0.9998; the remainder is of order ((1 - d)/d)^2 = 1e-8).
 ACC_HARD_RELATIVE = 1e-6
-# Trajectories: MuJoCo RK4 at 0.1 ms against our RK4 at 1 ms (both with truncation errors
-# near 1e-11 m over 0.5 s); in a motion the soft loop closures settle at an offset
+# Trajectories: MuJoCo RK4 at 0.1 ms against our RK4 at 2 ms (truncation errors near
+# 1e-11 m and 1e-9 m over 0.5 s); in a motion the soft loop closures settle at an offset
 # R f / k of order 1e-9 m. Bound: a thousand times that.
 TRAJ_POSITION_M = 1e-6
 TRAJ_ROTATION_RAD = 1e-6
@@ -51,6 +51,7 @@ TRAJ_ROTATION_RAD = 1e-6
 # ---- MuJoCo settings of the check -------------------------------------------------
 SETTLE_RAMP_S = 0.3  # servo targets move from home to the IK lengths (cosine ramp)
 SETTLE_TOTAL_S = 3.0  # then hold until this time
+RAMP_HOLD_STEPS = 10  # the ramp's targets change every this many steps
 IMPEDANCES = (0.9999, 0.9998)
 TRAJ_TIMESTEP_S = 1e-4
 
@@ -111,10 +112,13 @@ def check_kinematics(m, cases):
         mujoco.mj_forward(m, d)
         home = slide_positions(m, d)
         target = np.array(case["lengths"])
-        for k in range(steps):
-            s = min(k * dt / SETTLE_RAMP_S, 1.0)
+        ramp = int(round(SETTLE_RAMP_S / dt))
+        for k in range(0, ramp, RAMP_HOLD_STEPS):
+            s = k / ramp
             d.ctrl[:] = home + (0.5 - 0.5 * math.cos(math.pi * s)) * (target - home)
-            mujoco.mj_step(m, d)
+            mujoco.mj_step(m, d, nstep=RAMP_HOLD_STEPS)
+        d.ctrl[:] = target
+        mujoco.mj_step(m, d, nstep=max(steps - ramp, 1))
         mujoco.mj_forward(m, d)
         rows.append({
             "position_m": float(np.linalg.norm(d.xpos[ring2] - case["position"])),
@@ -185,8 +189,9 @@ def check_trajectory(m, traj, rings):
     mujoco.mj_forward(m, d)
     worst = {ring: [0.0, 0.0] for ring in rings}
     for i, t in enumerate(traj["times"]):
-        while d.time < t - 0.5 * TRAJ_TIMESTEP_S:
-            mujoco.mj_step(m, d)
+        n = int(round((t - d.time) / TRAJ_TIMESTEP_S))
+        if n > 0:
+            mujoco.mj_step(m, d, nstep=n)
         for ring, (body, _) in rings.items():
             b = m.body(body).id
             ours = traj[ring]
