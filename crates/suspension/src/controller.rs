@@ -159,27 +159,16 @@ impl Controller {
     }
 
     /// Makes the feedforward follow the platform's weight through the current leg
-    /// geometry (used by `kalman`): `F⁰(t) = F⁰ + F_W(now) − F_W(home)`, with `F_W` the
-    /// forces of [`PlatformLoad::leg_forces`].
-    pub fn with_load_feedforward(mut self, load: PlatformLoad) -> Self {
-        let rel0 = self.relative_target(&self.latest_measured_pose());
-        let base = load.leg_forces(
-            &self.geometry,
-            &self.ring1(&self.latest_measured_pose()),
-            &rel0,
-        );
-        if let Some(b) = base {
+    /// geometry (used by `kalman`): `F⁰(t) = F⁰ + F_W(now) − F_W(design)`, with `F_W` the
+    /// forces of [`PlatformLoad::leg_forces`] and `design` the car pose at which the static
+    /// forces `F⁰` were found.
+    pub fn with_load_feedforward(mut self, load: PlatformLoad, design: &Isometry3<f64>) -> Self {
+        let rel = self.relative_target(design);
+        if let Some(b) = load.leg_forces(&self.geometry, &self.ring1(design), &rel) {
             let offset = std::array::from_fn(|i| self.feedforward[i] - b[i]);
             self.load = Some((load, offset));
         }
         self
-    }
-
-    fn latest_measured_pose(&self) -> Isometry3<f64> {
-        self.history
-            .newest(0)
-            .map(|s| s.pose)
-            .unwrap_or_else(Isometry3::identity)
     }
 
     fn ring1(&self, car: &Isometry3<f64>) -> Isometry3<f64> {

@@ -200,11 +200,14 @@ pub fn simulate(
         &past,
     );
     if opts.controller == ControllerKind::Kalman {
-        controller = controller.with_load_feedforward(crate::controller::PlatformLoad {
-            mass: model.platform.mass,
-            com: -model.ring2.translation.vector,
-            gravity: model.gravity,
-        });
+        controller = controller.with_load_feedforward(
+            crate::controller::PlatformLoad {
+                mass: model.platform.mass,
+                com: -model.ring2.translation.vector,
+                gravity: model.gravity,
+            },
+            &sys.design.car,
+        );
     }
     let out_every = ((scn.control.rate_hz / scn.simulation.output_rate_hz).round() as usize).max(1);
     let mut records = Vec::with_capacity(steps / out_every + 2);
