@@ -124,3 +124,30 @@ fn delay_without_prediction_costs_two_pi_f_a_tau() {
         "prediction should remove the delay error: {p2} vs {e2}"
     );
 }
+
+#[test]
+fn weight_feedforward_matches_the_static_equilibrium() {
+    // With massless legs the static leg forces carry the platform's weight alone, so the
+    // statics (Newton on the 12 reduced equations) and `Jᵀ F = −W` must agree.
+    let mut s = common::reference();
+    s.legs.massless = true;
+    let sys = common::system(&s);
+    let load = stewart_suspension::controller::PlatformLoad {
+        mass: sys.model.platform.mass,
+        com: -sys.model.ring2.translation.vector,
+        gravity: sys.model.gravity,
+    };
+    let ring1 = sys.design.car * sys.model.mount;
+    let rel = ring1.inverse() * sys.target;
+    let f = load.leg_forces(&sys.model.geometry, &ring1, &rel).unwrap();
+    let weight = sys.model.platform.mass * s.environment.gravity;
+    for (a, b) in f.iter().zip(sys.design.leg_forces.iter()) {
+        assert!(
+            (a - b).abs() < 1e-6 * weight,
+            "{f:?} vs {:?}",
+            sys.design.leg_forces
+        );
+    }
+    // The legs hang the platform: every one pulls.
+    assert!(f.iter().all(|x| *x < 0.0));
+}
