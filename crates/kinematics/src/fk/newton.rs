@@ -86,7 +86,7 @@ fn residuals(
         rb[i] = rot * g.platform()[i];
         let r = t + rb[i] - g.base()[i];
         let c = r.norm();
-        u[i] = r / c;
+        u[i] = r * (1.0 / c); // one division instead of three
         f[i] = c - lengths[i];
     }
 }

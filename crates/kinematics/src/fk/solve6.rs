@@ -11,6 +11,7 @@
 /// Returns `false` when a pivot is zero or not finite (a singular matrix).
 #[inline(always)]
 pub(crate) fn solve6(a: &mut [[f64; 6]; 6], b: &mut [f64; 6]) -> bool {
+    let mut inv_diag = [0.0; 6];
     // Every loop has a constant trip count so that the compiler unrolls it fully and the
     // array indices need no bounds checks; the `i > k` tests fold away once unrolled.
     for k in 0..6 {
@@ -34,6 +35,7 @@ pub(crate) fn solve6(a: &mut [[f64; 6]; 6], b: &mut [f64; 6]) -> bool {
             b.swap(p, k);
         }
         let inv = 1.0 / a[k][k];
+        inv_diag[k] = inv;
         let pivot_row = a[k];
         for i in 0..6 {
             if i > k {
@@ -55,7 +57,7 @@ pub(crate) fn solve6(a: &mut [[f64; 6]; 6], b: &mut [f64; 6]) -> bool {
                 s -= a[k][j] * b[j];
             }
         }
-        b[k] = s / a[k][k];
+        b[k] = s * inv_diag[k];
     }
     b.iter().all(|v| v.is_finite())
 }
