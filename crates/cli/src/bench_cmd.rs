@@ -12,7 +12,7 @@ use serde::Serialize;
 use std::hint::black_box;
 use std::time::Instant;
 use stewart_kinematics::{
-    assembly, builtin_cpr, fk, leg_lengths, sample, Geometry, Isometry3, UnitQuaternion, Vector3,
+    assembly, builtin_cpr, fk, leg_lengths, sample, Geometry, Isometry3, Vector3,
 };
 
 /// Arguments of `stewart bench`.
@@ -60,13 +60,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
     // Warm guesses 1 mm and 1 mrad away from the truth.
     let warm: Vec<Isometry3<f64>> = poses
         .iter()
-        .map(|p| {
-            let mut q = *p;
-            q.translation.vector += Vector3::new(1e-3, 0.0, 0.0);
-            q.rotation =
-                UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 1e-3, 0.0)) * q.rotation;
-            q
-        })
+        .map(|p| sample::nudged(p, 1e-3, 1e-3))
         .collect();
     let opts = fk::NewtonOptions::default();
     let home = g.home_pose();

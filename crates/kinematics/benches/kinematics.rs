@@ -5,9 +5,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
-use stewart_kinematics::{
-    builtin_cpr, fk, leg_lengths, sample, Isometry3, UnitQuaternion, Vector3,
-};
+use stewart_kinematics::{builtin_cpr, fk, leg_lengths, sample, Isometry3};
 
 fn poses(n: usize) -> Vec<Isometry3<f64>> {
     let g = builtin_cpr();
@@ -22,16 +20,7 @@ fn bench(c: &mut Criterion) {
     let g = builtin_cpr();
     let ps = poses(256);
     let ls: Vec<[f64; 6]> = ps.iter().map(|p| leg_lengths(&g, p)).collect();
-    let warm: Vec<Isometry3<f64>> = ps
-        .iter()
-        .map(|p| {
-            let mut q = *p;
-            q.translation.vector += Vector3::new(1e-3, 0.0, 0.0);
-            q.rotation =
-                UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 1e-3, 0.0)) * q.rotation;
-            q
-        })
-        .collect();
+    let warm: Vec<Isometry3<f64>> = ps.iter().map(|p| sample::nudged(p, 1e-3, 1e-3)).collect();
     let opts = fk::NewtonOptions::default();
     let home = g.home_pose();
     let mut k = 0usize;

@@ -73,3 +73,21 @@ pub fn workspace_pose<R: Rng + ?Sized>(
     }
     None
 }
+
+/// The pose `p` moved by `position` metres along x and turned by `angle` radians about y
+/// (in ring 1's frame): the warm-start guess of the benchmarks ("1 mm and 1 mrad away").
+///
+/// ```
+/// use stewart_kinematics::{builtin_cpr, sample::nudged};
+/// let home = builtin_cpr().home_pose();
+/// let g = nudged(&home, 1e-3, 1e-3);
+/// assert!(((g.translation.vector - home.translation.vector).norm() - 1e-3).abs() < 1e-15);
+/// assert!((g.rotation.angle_to(&home.rotation) - 1e-3).abs() < 1e-9);
+/// ```
+pub fn nudged(p: &Isometry3<f64>, position: f64, angle: f64) -> Isometry3<f64> {
+    let mut q = *p;
+    q.translation.vector.x += position;
+    q.rotation =
+        nalgebra::UnitQuaternion::from_scaled_axis(nalgebra::Vector3::y() * angle) * q.rotation;
+    q
+}
