@@ -11,55 +11,66 @@
 /// Returns `false` when a pivot is zero or not finite (a singular matrix).
 #[inline(always)]
 pub(crate) fn solve6(a: &mut [[f64; 6]; 6], b: &mut [f64; 6]) -> bool {
-    let mut inv_diag = [0.0; 6];
-    // Every loop has a constant trip count so that the compiler unrolls it fully and the
-    // array indices need no bounds checks; the `i > k` tests fold away once unrolled.
-    for k in 0..6 {
-        // Partial pivoting: the largest entry of column k at or below the diagonal.
-        let mut p = k;
-        let mut best = a[k][k].abs();
-        for i in 0..6 {
-            if i > k {
-                let v = a[i][k].abs();
-                if v > best {
-                    best = v;
-                    p = i;
-                }
-            }
+    // One elimination step per column, each with its column index as a constant so that
+    // every loop has constant bounds and unrolls into straight-line code.
+    let mut inv = [0.0; 6];
+    eliminate::<0>(a, b, &mut inv)
+        && eliminate::<1>(a, b, &mut inv)
+        && eliminate::<2>(a, b, &mut inv)
+        && eliminate::<3>(a, b, &mut inv)
+        && eliminate::<4>(a, b, &mut inv)
+        && eliminate::<5>(a, b, &mut inv)
+        && {
+            back_substitute::<5>(a, b, &inv);
+            back_substitute::<4>(a, b, &inv);
+            back_substitute::<3>(a, b, &inv);
+            back_substitute::<2>(a, b, &inv);
+            back_substitute::<1>(a, b, &inv);
+            back_substitute::<0>(a, b, &inv);
+            b.iter().all(|v| v.is_finite())
         }
-        if !(best > 0.0 && best.is_finite()) {
-            return false;
-        }
-        if p != k {
-            a.swap(p, k);
-            b.swap(p, k);
-        }
-        let inv = 1.0 / a[k][k];
-        inv_diag[k] = inv;
-        let pivot_row = a[k];
-        for i in 0..6 {
-            if i > k {
-                let m = a[i][k] * inv;
-                for j in 0..6 {
-                    if j > k {
-                        a[i][j] -= m * pivot_row[j];
-                    }
-                }
-                b[i] -= m * b[k];
-            }
+}
+
+/// Column `K` of the forward elimination with partial pivoting.
+#[inline(always)]
+fn eliminate<const K: usize>(a: &mut [[f64; 6]; 6], b: &mut [f64; 6], inv: &mut [f64; 6]) -> bool {
+    let mut p = K;
+    let mut best = a[K][K].abs();
+    for i in (K + 1)..6 {
+        let v = a[i][K].abs();
+        if v > best {
+            best = v;
+            p = i;
         }
     }
-    for kk in 0..6 {
-        let k = 5 - kk;
-        let mut s = b[k];
-        for j in 0..6 {
-            if j > k {
-                s -= a[k][j] * b[j];
-            }
-        }
-        b[k] = s * inv_diag[k];
+    if !(best > 0.0 && best.is_finite()) {
+        return false;
     }
-    b.iter().all(|v| v.is_finite())
+    if p != K {
+        a.swap(p, K);
+        b.swap(p, K);
+    }
+    let d = 1.0 / a[K][K];
+    inv[K] = d;
+    let pivot = a[K];
+    for i in (K + 1)..6 {
+        let m = a[i][K] * d;
+        for j in (K + 1)..6 {
+            a[i][j] -= m * pivot[j];
+        }
+        b[i] -= m * b[K];
+    }
+    true
+}
+
+/// Row `K` of the back substitution.
+#[inline(always)]
+fn back_substitute<const K: usize>(a: &[[f64; 6]; 6], b: &mut [f64; 6], inv: &[f64; 6]) {
+    let mut s = b[K];
+    for j in (K + 1)..6 {
+        s -= a[K][j] * b[j];
+    }
+    b[K] = s * inv[K];
 }
 
 #[cfg(test)]
