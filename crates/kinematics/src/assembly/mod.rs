@@ -85,6 +85,7 @@ pub mod linalg;
 mod options;
 pub mod path;
 mod polish;
+pub mod published;
 mod quat;
 mod scaling;
 mod solution;
