@@ -10,6 +10,7 @@ mod fk_cmd;
 mod geometry_file;
 mod ik_cmd;
 mod output;
+mod plot;
 mod suspension_cmd;
 
 use clap::{Parser, Subcommand};

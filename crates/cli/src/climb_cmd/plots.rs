@@ -1,8 +1,9 @@
 //! SVG plots of a climb: the structure and the rings' paths in three projections, the leg
 //! lengths over time, the centring error and the clearance along the structure.
 
-use crate::error::{CliError, CliResult};
+use crate::error::CliResult;
 use crate::output;
+use crate::plot::{padded_range, plot_error};
 use plotters::prelude::*;
 use std::path::Path;
 use stewart_climb::rings::Ring;
@@ -22,19 +23,8 @@ const LEGS: [RGBColor; 6] = [
     RGBColor(140, 86, 75),
 ];
 
-fn plot_error<E: std::fmt::Debug>(e: E) -> CliError {
-    CliError::compute(format!("cannot draw plot: {e:?}"))
-}
-
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(v), b.max(v))
-    });
-    if !(lo.is_finite() && hi.is_finite()) {
-        return (-1.0, 1.0);
-    }
-    let pad = ((hi - lo) * 0.06).max(1e-6);
-    (lo - pad, hi + pad)
+    padded_range(values, 0.06, 1e-6)
 }
 
 /// Equal-scale ranges for a projection: the larger extent sets both.

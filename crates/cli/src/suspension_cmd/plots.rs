@@ -1,7 +1,8 @@
 //! SVG plots of suspension runs: displacements over time, RMS bars, base-motion spectrum.
 
-use crate::error::{CliError, CliResult};
+use crate::error::CliResult;
 use crate::output;
+use crate::plot::{padded_range, plot_error};
 use plotters::prelude::*;
 use std::path::Path;
 use stewart_suspension::build::System;
@@ -17,19 +18,8 @@ const AXES: [(&str, RGBColor); 3] = [
 ];
 const FONT: &str = "sans-serif";
 
-fn plot_error<E: std::fmt::Debug>(e: E) -> CliError {
-    CliError::compute(format!("cannot draw plot: {e:?}"))
-}
-
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(v), b.max(v))
-    });
-    if !(lo.is_finite() && hi.is_finite()) {
-        return (-1.0, 1.0);
-    }
-    let pad = ((hi - lo) * 0.08).max(1e-9);
-    (lo - pad, hi + pad)
+    padded_range(values, 0.08, 1e-9)
 }
 
 fn save(path: &Path, svg: String) -> CliResult<()> {
