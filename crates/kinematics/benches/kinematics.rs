@@ -16,9 +16,13 @@ fn poses(n: usize) -> Vec<Isometry3<f64>> {
         .collect()
 }
 
+/// Size of the pose set, a power of two so that cycling through it costs a mask, not a
+/// division, inside the timed loop.
+const SET: usize = 256;
+
 fn bench(c: &mut Criterion) {
     let g = builtin_cpr();
-    let ps = poses(256);
+    let ps = poses(SET);
     let ls: Vec<[f64; 6]> = ps.iter().map(|p| leg_lengths(&g, p)).collect();
     let warm: Vec<Isometry3<f64>> = ps.iter().map(|p| sample::nudged(p, 1e-3, 1e-3)).collect();
     let opts = fk::NewtonOptions::default();
@@ -26,20 +30,20 @@ fn bench(c: &mut Criterion) {
     let mut k = 0usize;
     c.bench_function("ik", |b| {
         b.iter(|| {
-            k = (k + 1) % ps.len();
+            k = (k + 1) & (SET - 1);
             black_box(leg_lengths(&g, black_box(&ps[k])))
         })
     });
     c.bench_function("fk_newton_warm", |b| {
         b.iter(|| {
-            k = (k + 1) % ps.len();
+            k = (k + 1) & (SET - 1);
             black_box(fk::newton(&g, black_box(&ls[k]), black_box(&warm[k]), &opts).unwrap())
         })
     });
     let model = fk::ConstraintFk::new(&g).unwrap();
     c.bench_function("fk_constraints_warm", |b| {
         b.iter(|| {
-            k = (k + 1) % ps.len();
+            k = (k + 1) & (SET - 1);
             black_box(
                 model
                     .solve(black_box(&ls[k]), black_box(&warm[k]), &opts)
@@ -49,7 +53,7 @@ fn bench(c: &mut Criterion) {
     });
     c.bench_function("fk_newton_cold", |b| {
         b.iter(|| {
-            k = (k + 1) % ps.len();
+            k = (k + 1) & (SET - 1);
             black_box(fk::newton(&g, black_box(&ls[k]), black_box(&home), &opts).unwrap())
         })
     });

@@ -9,6 +9,7 @@
 //! [`crate::assembly`] finds them all.
 
 mod constraints;
+mod legsolve;
 mod newton;
 mod solve6;
 

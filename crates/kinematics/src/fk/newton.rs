@@ -1,8 +1,9 @@
 //! Forward kinematics by Newton–Raphson on the six leg equations.
 
+use super::legsolve::solve_legs;
 use super::solve6::solve6;
 use crate::{Geometry, Vector3};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector6};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use thiserror::Error;
 
 /// Stopping rules of [`newton`].
@@ -70,24 +71,97 @@ pub enum FkError {
     },
 }
 
-/// The leg residuals `C_i − l_i` and the leg vectors at a pose.
-#[inline(always)]
-fn residuals(
-    g: &Geometry,
-    lengths: &[f64; 6],
-    t: &Vector3<f64>,
-    q: &UnitQuaternion<f64>,
-    rb: &mut [Vector3<f64>; 6],
-    u: &mut [Vector3<f64>; 6],
-    f: &mut Vector6<f64>,
-) {
-    let rot = q.to_rotation_matrix();
-    for i in 0..6 {
-        rb[i] = rot * g.platform()[i];
-        let r = t + rb[i] - g.base()[i];
-        let c = r.norm();
-        u[i] = r * (1.0 / c); // one division instead of three
-        f[i] = c - lengths[i];
+/// The six leg equations of seed eqs. (2)–(3) at one pose, with their Newton system.
+///
+/// `f_i = C_i − l_i` with `C_i = |r_i|`, `r_i = t + R b_i − a_i`. The leg Jacobian's row
+/// `i` is `[r_iᵀ, m_iᵀ] / C_i` with `m_i = R b_i × r_i` ([`crate::jacobian`]); the system
+/// `J δ = −f` is kept with row `i` multiplied by `C_i`: rows `[r_i, m_i]`, right-hand
+/// side `y_i = −C_i f_i`. Same solution, no division.
+#[derive(Clone, Copy)]
+struct LegEquations {
+    r: [Vector3<f64>; 6],
+    m: [Vector3<f64>; 6],
+    /// `C_i`, m.
+    c: [f64; 6],
+    /// `f_i`, m.
+    f: [f64; 6],
+    /// `y_i = −C_i f_i`, m².
+    y: [f64; 6],
+    /// `Σ f_i²`, the merit function of the line search, m².
+    merit: f64,
+}
+
+impl LegEquations {
+    const ZERO: LegEquations = LegEquations {
+        r: [Vector3::new(0.0, 0.0, 0.0); 6],
+        m: [Vector3::new(0.0, 0.0, 0.0); 6],
+        c: [0.0; 6],
+        f: [0.0; 6],
+        y: [0.0; 6],
+        merit: 0.0,
+    };
+
+    /// Evaluates the equations at position `t` and rotation `q`, in place (the struct is
+    /// too large to move around cheaply).
+    #[inline(always)]
+    fn evaluate(
+        &mut self,
+        g: &Geometry,
+        lengths: &[f64; 6],
+        t: &Vector3<f64>,
+        q: &UnitQuaternion<f64>,
+    ) {
+        let rot = q.to_rotation_matrix();
+        let e = self;
+        e.merit = 0.0;
+        for (i, l) in lengths.iter().enumerate() {
+            let p = rot * g.platform()[i];
+            let r = t + p - g.base()[i];
+            let c = r.norm();
+            let f = c - l;
+            e.m[i] = p.cross(&r);
+            e.r[i] = r;
+            e.c[i] = c;
+            e.f[i] = f;
+            e.y[i] = -c * f;
+            e.merit += f * f;
+        }
+    }
+
+    /// `max_i |C_i − l_i|`, m; NaN when the pose is not finite.
+    #[inline(always)]
+    fn residual(&self) -> f64 {
+        self.f.iter().fold(0.0f64, |worst, e| {
+            let e = e.abs();
+            if e > worst || e.is_nan() {
+                e
+            } else {
+                worst
+            }
+        })
+    }
+
+    /// The Newton step `[δt, δθ]`, or `None` when the Jacobian is singular.
+    ///
+    /// Eliminating the translation through three legs ([`solve_legs`]) is the fast path;
+    /// pivoted elimination of the whole 6×6 system covers the layouts it refuses.
+    #[inline(always)]
+    fn step(&self) -> Option<[f64; 6]> {
+        if let Some(x) = solve_legs(&self.r, &self.m, &self.c, &self.y) {
+            return Some(x);
+        }
+        let mut j: [[f64; 6]; 6] = std::array::from_fn(|i| {
+            [
+                self.r[i].x,
+                self.r[i].y,
+                self.r[i].z,
+                self.m[i].x,
+                self.m[i].y,
+                self.m[i].z,
+            ]
+        });
+        let mut x = self.y;
+        solve6(&mut j, &mut x).then_some(x)
     }
 }
 
@@ -147,14 +221,11 @@ pub fn newton(
     // Renormalized on entry and on return, so that rounding cannot build up across
     // warm-started chains of solves.
     let mut q = UnitQuaternion::new_normalize(guess.rotation.into_inner());
-    let mut rb = [Vector3::zeros(); 6];
-    let mut u = [Vector3::zeros(); 6];
-    let mut f = Vector6::zeros();
-    residuals(g, lengths, &t, &q, &mut rb, &mut u, &mut f);
-    let mut norm2 = f.norm_squared();
-    let (mut rb_n, mut u_n, mut f_n) = (rb, u, f);
+    let (mut here, mut there) = (LegEquations::ZERO, LegEquations::ZERO);
+    let (mut cur, mut next) = (&mut here, &mut there);
+    cur.evaluate(g, lengths, &t, &q);
     for it in 0..=opts.max_iterations {
-        let residual = f.amax();
+        let residual = cur.residual();
         if residual <= opts.tolerance {
             return Ok(FkSolution {
                 pose: Isometry3::from_parts(
@@ -171,19 +242,12 @@ pub fn newton(
                 residual,
             });
         }
-        // The leg Jacobian, rows [u_iᵀ, (R b_i × u_i)ᵀ] (see crate::jacobian).
-        let mut j = [[0.0; 6]; 6];
-        let mut delta: [f64; 6] = std::array::from_fn(|i| -f[i]);
-        for i in 0..6 {
-            let m = rb[i].cross(&u[i]);
-            j[i] = [u[i].x, u[i].y, u[i].z, m.x, m.y, m.z];
-        }
-        if !solve6(&mut j, &mut delta) {
+        let Some(delta) = cur.step() else {
             return Err(FkError::Singular {
                 iterations: it,
                 residual,
             });
-        }
+        };
         let dt = Vector3::new(delta[0], delta[1], delta[2]);
         let dth = Vector3::new(delta[3], delta[4], delta[5]);
         let mut alpha = 1.0;
@@ -191,13 +255,11 @@ pub fn newton(
         for _ in 0..30 {
             let t_n = t + dt * alpha;
             let q_n = exp_rotation(&(dth * alpha)) * q;
-            residuals(g, lengths, &t_n, &q_n, &mut rb_n, &mut u_n, &mut f_n);
-            let n2 = f_n.norm_squared();
-            // Armijo condition on ½|f|²; the exact-zero case accepts a perfect step.
-            if n2 <= (1.0 - 1e-4 * alpha) * norm2 || n2 == 0.0 {
-                t = t_n;
-                q = q_n;
-                (rb, u, f, norm2) = (rb_n, u_n, f_n, n2);
+            next.evaluate(g, lengths, &t_n, &q_n);
+            // Armijo condition on ½ Σ f²; the exact-zero case accepts a perfect step.
+            if next.merit <= (1.0 - 1e-4 * alpha) * cur.merit || next.merit == 0.0 {
+                (t, q) = (t_n, q_n);
+                std::mem::swap(&mut cur, &mut next);
                 accepted = true;
                 break;
             }
@@ -214,14 +276,16 @@ pub fn newton(
     }
     Err(FkError::NotConverged {
         iterations: opts.max_iterations,
-        residual: f.amax(),
+        residual: cur.residual(),
     })
 }
 
 #[cfg(test)]
 mod tests {
-    use super::exp_rotation;
-    use nalgebra::{UnitQuaternion, Vector3};
+    use super::{exp_rotation, newton, LegEquations, NewtonOptions};
+    use crate::fk::legsolve::solve_legs;
+    use crate::{leg_lengths, sample, Geometry};
+    use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
     #[test]
     fn small_angle_series_matches_the_exact_map() {
@@ -231,6 +295,68 @@ mod tests {
             let b = UnitQuaternion::from_scaled_axis(theta);
             assert!((a.coords - b.coords).amax() < 2e-16, "t = {t}");
             assert!((a.coords.norm() - 1.0).abs() < 2e-16);
+        }
+    }
+
+    /// A robot whose legs 0, 2, 4 lie in the xz plane and 1, 3, 5 in the yz plane at
+    /// `pose`: neither alternating triple spans space, so the Newton step near the
+    /// solution comes from the pivoted 6×6 elimination.
+    fn coplanar_triples() -> (Geometry, Isometry3<f64>) {
+        let pose = Isometry3::translation(0.0, 0.0, 0.6);
+        let legs = [
+            Vector3::new(0.3, 0.0, 0.6),
+            Vector3::new(0.0, 0.3, 0.6),
+            Vector3::new(-0.3, 0.0, 0.6),
+            Vector3::new(0.0, -0.3, 0.6),
+            Vector3::new(0.1, 0.0, 0.6),
+            Vector3::new(0.0, 0.1, 0.6),
+        ];
+        let platform: [Vector3<f64>; 6] = std::array::from_fn(|i| {
+            let a = i as f64 * std::f64::consts::FRAC_PI_3 + 0.2;
+            Vector3::new(0.4 * a.cos(), 0.4 * a.sin(), 0.0)
+        });
+        // r_i = t + b_i − a_i.
+        let base = std::array::from_fn(|i| pose.translation.vector + platform[i] - legs[i]);
+        (Geometry::new(base, platform, None).unwrap(), pose)
+    }
+
+    #[test]
+    fn pivoted_fallback_converges_where_no_leg_triple_spans_space() {
+        let (g, truth) = coplanar_triples();
+        let lengths = leg_lengths(&g, &truth);
+        let mut e = LegEquations::ZERO;
+        e.evaluate(&g, &lengths, &truth.translation.vector, &truth.rotation);
+        assert_eq!(solve_legs(&e.r, &e.m, &e.c, &e.y), None);
+        assert!(e.step().is_some(), "the Jacobian itself is regular");
+        let guess = sample::nudged(&truth, 1e-3, 1e-3);
+        let s = newton(&g, &lengths, &guess, &NewtonOptions::default()).unwrap();
+        assert!(s.residual <= 1e-12);
+        assert!((s.pose.translation.vector - truth.translation.vector).norm() < 1e-10);
+        assert!(s.pose.rotation.angle_to(&truth.rotation) < 1e-10);
+        assert!(s.iterations <= 4, "{} iterations", s.iterations);
+    }
+
+    #[test]
+    fn the_fast_step_equals_the_pivoted_step() {
+        let g = crate::builtin_cpr();
+        let bx = sample::PoseBox::for_geometry(&g);
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(5);
+        for _ in 0..200 {
+            let truth = sample::workspace_pose(&g, &bx, &mut rng).unwrap();
+            let lengths = leg_lengths(&g, &truth);
+            let guess = sample::nudged(&truth, 2e-2, 2e-2);
+            let mut e = LegEquations::ZERO;
+            e.evaluate(&g, &lengths, &guess.translation.vector, &guess.rotation);
+            let fast = solve_legs(&e.r, &e.m, &e.c, &e.y).expect("regular triple");
+            let mut j: [[f64; 6]; 6] = std::array::from_fn(|i| {
+                [e.r[i].x, e.r[i].y, e.r[i].z, e.m[i].x, e.m[i].y, e.m[i].z]
+            });
+            let mut pivoted = e.y;
+            assert!(crate::fk::solve6::solve6(&mut j, &mut pivoted));
+            let scale = pivoted.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            for k in 0..6 {
+                assert!((fast[k] - pivoted[k]).abs() <= 1e-12 * scale);
+            }
         }
     }
 }
