@@ -4,7 +4,8 @@
 mod common;
 
 use common::xml::{parse, Element};
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use common::{pos, quat};
+use nalgebra::Vector3;
 use stewart_kinematics::{builtin_cpr, leg_lengths, Geometry, HexRings, LegLimits};
 use stewart_mjcf::{names, to_mjcf, Actuators, MjcfOptions, Model};
 
@@ -15,22 +16,6 @@ fn export(model: &Model, actuators: Actuators) -> Element {
 
 fn vec3(v: &[f64]) -> Vector3<f64> {
     Vector3::new(v[0], v[1], v[2])
-}
-
-fn quat(e: &Element) -> UnitQuaternion<f64> {
-    match e.attr("quat") {
-        None => UnitQuaternion::identity(),
-        Some(_) => {
-            let q = e.numbers("quat");
-            UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]))
-        }
-    }
-}
-
-fn pos(e: &Element) -> Vector3<f64> {
-    e.attr("pos")
-        .map(|_| vec3(&e.numbers("pos")))
-        .unwrap_or_default()
 }
 
 /// An irregular 6-6 geometry without limits, to exercise the general paths.

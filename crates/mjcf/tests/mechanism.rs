@@ -5,7 +5,8 @@
 
 mod common;
 
-use common::xml::{parse, Element};
+use common::xml::parse;
+use common::{pos, quat};
 use nalgebra::{DVector, Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -222,25 +223,6 @@ fn simulate_samples_the_motion() {
         "{dz} vs {}",
         0.5 * a * t * t
     );
-}
-
-fn pos(e: &Element) -> Vector3<f64> {
-    e.attr("pos")
-        .map(|_| {
-            let v = e.numbers("pos");
-            Vector3::new(v[0], v[1], v[2])
-        })
-        .unwrap_or_default()
-}
-
-fn quat(e: &Element) -> UnitQuaternion<f64> {
-    match e.attr("quat") {
-        None => UnitQuaternion::identity(),
-        Some(_) => {
-            let q = e.numbers("quat");
-            UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]))
-        }
-    }
 }
 
 fn free_pose(v: &[f64]) -> Isometry3<f64> {

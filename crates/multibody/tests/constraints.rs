@@ -126,10 +126,9 @@ fn equation_counts_follow_the_joint_kinds() {
     assert_eq!(counts, vec![3, 4, 5, 2, 1, 1]);
 }
 
-/// A slider on a fixed guide along x, driven to 0.25 m: the only solution near the
-/// guess has the slider's origin at (0.25, 0, 0) and no rotation.
-#[test]
-fn translational_joint_with_driver_assembles_to_the_driven_position() {
+/// One body held to a fixed guide along x by `joint` (guide marker, slider marker) and
+/// driven to `distance` along the guide by an axial-distance driver.
+fn driven_slider(joint: impl Fn(Marker, Marker) -> Joint, distance: f64) -> System {
     let mut sys = System::new(Vector3::zeros());
     let b = sys.add_body(Body::unit());
     let guide = Marker::new(
@@ -140,17 +139,21 @@ fn translational_joint_with_driver_assembles_to_the_driven_position() {
     )
     .unwrap();
     let slider = Marker::new(b, Vector3::zeros(), Vector3::x(), Vector3::y()).unwrap();
-    sys.add_joint(Joint::Translational {
-        i: guide,
-        j: slider,
-    })
-    .unwrap();
+    sys.add_joint(joint(guide, slider)).unwrap();
     sys.add_joint(Joint::AxialDistance {
         line: guide,
         point: slider,
-        distance: 0.25,
+        distance,
     })
     .unwrap();
+    sys
+}
+
+/// A slider on a fixed guide along x, driven to 0.25 m: the only solution near the
+/// guess has the slider's origin at (0.25, 0, 0) and no rotation.
+#[test]
+fn translational_joint_with_driver_assembles_to_the_driven_position() {
+    let sys = driven_slider(|i, j| Joint::Translational { i, j }, 0.25);
     assert_eq!(sys.constraint_count(), sys.coordinate_count());
     let q0 = DVector::from_vec(vec![0.2, 0.03, -0.02, 0.99, 0.05, -0.04, 0.03]);
     let sol = position::solve(&sys, &q0, &Default::default()).unwrap();
@@ -233,27 +236,9 @@ fn bad_systems_and_inputs_are_errors() {
 /// Two contradictory drivers on one slider cannot be met: a clear error, not a panic.
 #[test]
 fn inconsistent_constraints_do_not_converge() {
-    let mut sys = System::new(Vector3::zeros());
-    let b = sys.add_body(Body::unit());
-    let guide = Marker::new(
-        BodyRef::Ground,
-        Vector3::zeros(),
-        Vector3::x(),
-        Vector3::y(),
-    )
-    .unwrap();
-    let slider = Marker::new(b, Vector3::zeros(), Vector3::x(), Vector3::y()).unwrap();
-    sys.add_joint(Joint::Spherical {
-        i: guide,
-        j: slider,
-    })
-    .unwrap();
-    sys.add_joint(Joint::AxialDistance {
-        line: guide,
-        point: slider,
-        distance: 0.5,
-    })
-    .unwrap();
+    // A spherical joint pins the slider's origin to the guide's, the driver wants it
+    // 0.5 m along the guide.
+    let sys = driven_slider(|i, j| Joint::Spherical { i, j }, 0.5);
     let q0 = DVector::from_vec(vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
     let err = position::solve(&sys, &q0, &Default::default()).unwrap_err();
     assert!(matches!(

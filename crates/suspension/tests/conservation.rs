@@ -30,6 +30,27 @@ fn displaced_state(
     }
 }
 
+/// One integration step of the system with its legs locked at the nominal lengths, in
+/// calm air: a free vibration.
+fn free_step(
+    sys: &stewart_suspension::build::System,
+    s: &State,
+    t: f64,
+    h: f64,
+) -> (State, stewart_suspension::integrator::StepReport) {
+    let locked = Actuation::Locked(sys.nominal_lengths);
+    step(
+        &sys.model,
+        s,
+        t,
+        h,
+        &locked,
+        &WindField::calm(),
+        &Drive::Suspended,
+    )
+    .unwrap()
+}
+
 #[test]
 fn undamped_locked_system_conserves_energy_and_constraints_over_100_s() {
     let sys = common::system(&common::undamped());
@@ -42,21 +63,10 @@ fn undamped_locked_system_conserves_energy_and_constraints_over_100_s() {
     let vibration = e0 - p_eq;
     assert!(vibration > 1e3, "vibration energy {vibration} J");
     let h = 1.0 / sys.scenario.control.rate_hz;
-    let act = Actuation::Locked(sys.nominal_lengths);
-    let calm = WindField::calm();
     let (mut worst_e, mut worst_l, mut worst_p) = (0.0f64, 0.0f64, 0.0f64);
     let steps = (100.0 / h).round() as usize;
     for k in 0..steps {
-        let (next, rep) = step(
-            &sys.model,
-            &s,
-            k as f64 * h,
-            h,
-            &act,
-            &calm,
-            &Drive::Suspended,
-        )
-        .unwrap();
+        let (next, rep) = free_step(&sys, &s, k as f64 * h, h);
         s = next;
         worst_l = worst_l.max(rep.length_drift);
         worst_p = worst_p.max(rep.euler_drift);
@@ -95,23 +105,12 @@ fn lowest_natural_frequency_matches_the_free_vibration_period() {
     let axis: Vector3<f64> = shape.fixed_rows::<3>(0).into_owned().normalize();
     let r_eq = sys.design.car.translation.vector;
     let h = 1.0 / sys.scenario.control.rate_hz;
-    let act = Actuation::Locked(sys.nominal_lengths);
-    let calm = WindField::calm();
     let mut crossings = Vec::new();
     let mut prev = axis.dot(&(s.car.position - r_eq));
     let periods = 6.0;
     let steps = (periods / f1 / h).ceil() as usize;
     for k in 0..steps {
-        let (next, _) = step(
-            &sys.model,
-            &s,
-            k as f64 * h,
-            h,
-            &act,
-            &calm,
-            &Drive::Suspended,
-        )
-        .unwrap();
+        let (next, _) = free_step(&sys, &s, k as f64 * h, h);
         s = next;
         let x = axis.dot(&(s.car.position - r_eq));
         if prev > 0.0 && x <= 0.0 || prev < 0.0 && x >= 0.0 {

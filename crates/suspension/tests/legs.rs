@@ -12,28 +12,6 @@ use stewart_suspension::dynamics::{assemble, evaluate, Actuation, Drive};
 use stewart_suspension::leg::Leg;
 use stewart_suspension::state::State;
 
-/// A moving state near the design pose, with the platform off its home pose.
-fn moving_state(sys: &stewart_suspension::build::System, rng: &mut ChaCha8Rng) -> State {
-    let mut r = |s: f64| {
-        Vector3::new(
-            rng.random_range(-s..s),
-            rng.random_range(-s..s),
-            rng.random_range(-s..s),
-        )
-    };
-    let mut car = BodyState::at_rest(&sys.design.car).displaced(&r(0.3), &r(0.03));
-    let mut platform = BodyState::at_rest(&sys.design.platform).displaced(&r(0.2), &r(0.04));
-    car.velocity = r(0.4);
-    car.omega = r(0.05);
-    platform.velocity = r(0.5);
-    platform.omega = r(0.1);
-    State {
-        car,
-        platform,
-        work: 0.0,
-    }
-}
-
 fn moved(s: &BodyState, dt: f64) -> Snapshot {
     s.displaced(&(s.velocity * dt), &(s.omega * dt)).snapshot()
 }
@@ -44,7 +22,7 @@ fn closed_form_legs_satisfy_the_joint_equations_and_velocity_map() {
     let b = sys.model.leg_bodies.unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for _ in 0..20 {
-        let s = moving_state(&sys, &mut rng);
+        let s = common::moving_state(&sys, &mut rng);
         let (cs, ps) = (s.car.snapshot(), s.platform.snapshot());
         let dt = 1e-6;
         let (cp, pp) = (moved(&s.car, dt), moved(&s.platform, dt));
@@ -157,7 +135,7 @@ fn block_elimination_matches_the_dense_multiplier_equations() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let wind = Vector3::new(8.0, -3.0, 1.0);
     for _ in 0..10 {
-        let s = moving_state(&sys, &mut rng);
+        let s = common::moving_state(&sys, &mut rng);
         let forces: [f64; 6] = std::array::from_fn(|_| rng.random_range(-2e4..2e4));
         let mut model = sys.model.clone();
         model.end_stops = None;
@@ -189,7 +167,7 @@ fn block_elimination_matches_the_dense_multiplier_equations() {
 fn light_legs_tend_to_the_massless_model() {
     let sys = common::system(&common::reference());
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let s = moving_state(&sys, &mut rng);
+    let s = common::moving_state(&sys, &mut rng);
     let forces = [1.0e4, -5.0e3, 8.0e3, 2.0e3, -1.0e4, 4.0e3];
     let mut light = sys.model.clone();
     let mut b = light.leg_bodies.unwrap();
@@ -202,36 +180,22 @@ fn light_legs_tend_to_the_massless_model() {
     let mut massless = sys.model.clone();
     massless.leg_bodies = None;
     let w = Vector3::new(5.0, 0.0, 0.0);
-    let a = evaluate(
-        &light,
-        &s,
-        0.0,
-        &Actuation::Forces(forces),
-        &w,
-        &Drive::Suspended,
-    )
-    .unwrap();
-    let m = evaluate(
-        &massless,
-        &s,
-        0.0,
-        &Actuation::Forces(forces),
-        &w,
-        &Drive::Suspended,
-    )
-    .unwrap();
+    let rates = |model| {
+        evaluate(
+            model,
+            &s,
+            0.0,
+            &Actuation::Forces(forces),
+            &w,
+            &Drive::Suspended,
+        )
+        .unwrap()
+    };
+    let (a, m) = (rates(&light), rates(&massless));
     let d = (a.rate.platform.velocity - m.rate.platform.velocity).norm()
         + (a.rate.car.omega - m.rate.car.omega).norm();
     assert!(d < 1e-6, "difference {d}");
     // And real legs do matter: the heavy legs change the platform's acceleration.
-    let h = evaluate(
-        &sys.model,
-        &s,
-        0.0,
-        &Actuation::Forces(forces),
-        &w,
-        &Drive::Suspended,
-    )
-    .unwrap();
+    let h = rates(&sys.model);
     assert!((h.rate.platform.velocity - m.rate.platform.velocity).norm() > 1e-3);
 }

@@ -5,12 +5,12 @@
 mod common;
 
 use nalgebra::{DVector, Matrix3, Vector3, Vector4};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use stewart_multibody::dynamics::{point_force, Baumgarte};
 use stewart_multibody::euler::{from_unit_quaternion, l_matrix, p_dot_from_omega_body};
 use stewart_multibody::{Body, BodyRef, BodyState as MbState, Joint, Marker, System};
-use stewart_suspension::body::{BodyState, Snapshot};
+use stewart_suspension::body::Snapshot;
 use stewart_suspension::dynamics::{evaluate, Actuation, Drive};
 
 fn diag(v: Vector3<f64>) -> Matrix3<f64> {
@@ -52,27 +52,10 @@ fn generic_multibody_dynamics_gives_the_same_accelerations() {
     let model = &sys.model;
     let legs = model.leg_bodies.unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(21);
-    let mut r = |s: f64| {
-        Vector3::new(
-            rng.random_range(-s..s),
-            rng.random_range(-s..s),
-            rng.random_range(-s..s),
-        )
-    };
-    let mut car = BodyState::at_rest(&sys.design.car).displaced(&r(0.3), &r(0.03));
-    let mut plat = BodyState::at_rest(&sys.design.platform).displaced(&r(0.2), &r(0.04));
-    car.velocity = r(0.4);
-    car.omega = r(0.05);
-    plat.velocity = r(0.5);
-    plat.omega = r(0.1);
+    let state = common::moving_state(&sys, &mut rng);
     let forces = [1.2e4, -3.0e3, 7.0e3, 2.5e3, -9.0e3, 4.0e3];
     let mut m = model.clone();
     m.end_stops = None;
-    let state = stewart_suspension::state::State {
-        car,
-        platform: plat,
-        work: 0.0,
-    };
     let mine = evaluate(
         &m,
         &state,
@@ -90,7 +73,7 @@ fn generic_multibody_dynamics_gives_the_same_accelerations() {
     let n = 14;
     let mut q = DVector::zeros(7 * n);
     let mut qd = DVector::zeros(7 * n);
-    let (cs, ps) = (car.snapshot(), plat.snapshot());
+    let (cs, ps) = (state.car.snapshot(), state.platform.snapshot());
     put(&mut q, &mut qd, 0, &cs);
     put(&mut q, &mut qd, 1, &ps);
     let mut applied = DVector::zeros(7 * n);

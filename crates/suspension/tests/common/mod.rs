@@ -1,9 +1,14 @@
 //! The reference scenario for the tests, read from the built-in scenario file.
 #![allow(dead_code)]
 
+use nalgebra::Vector3;
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
 use stewart_kinematics::{Geometry, HexRings, LegLimits};
+use stewart_suspension::body::BodyState;
 use stewart_suspension::build::{build, System};
 use stewart_suspension::config::Scenario;
+use stewart_suspension::state::State;
 
 /// The text of the built-in `fast-feed` scenario.
 pub const FAST_FEED: &str = include_str!("../../../../scenarios/fast-feed.toml");
@@ -63,4 +68,26 @@ pub fn undamped() -> Scenario {
 /// Builds a scenario.
 pub fn system(s: &Scenario) -> System {
     build(s).expect("scenario builds")
+}
+
+/// A moving state near the design pose, with the platform off its home pose.
+pub fn moving_state(sys: &System, rng: &mut ChaCha8Rng) -> State {
+    let mut r = |s: f64| {
+        Vector3::new(
+            rng.random_range(-s..s),
+            rng.random_range(-s..s),
+            rng.random_range(-s..s),
+        )
+    };
+    let mut car = BodyState::at_rest(&sys.design.car).displaced(&r(0.3), &r(0.03));
+    let mut platform = BodyState::at_rest(&sys.design.platform).displaced(&r(0.2), &r(0.04));
+    car.velocity = r(0.4);
+    car.omega = r(0.05);
+    platform.velocity = r(0.5);
+    platform.omega = r(0.1);
+    State {
+        car,
+        platform,
+        work: 0.0,
+    }
 }
