@@ -2,6 +2,7 @@
 //! Stewart–Gough (6-UPS) parallel robots. See the README for a tour of the commands.
 
 mod bench_cmd;
+mod builtin_scenarios;
 mod climb_cmd;
 mod error;
 mod export_cmd;

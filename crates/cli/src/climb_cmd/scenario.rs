@@ -5,6 +5,7 @@
 //! out) and optional `[ring]`, `[sensors]`, `[encoders]`, `[drive]` and `[climb]` tables
 //! whose keys override the built-in robot's and the default climb's values one by one.
 
+use crate::builtin_scenarios;
 use crate::error::{CliError, CliResult};
 use crate::files;
 use crate::geometry_file::GeometrySpec;
@@ -13,18 +14,6 @@ use std::path::Path;
 use stewart_climb::structure::{PalmParams, PalmRanges, Structure};
 use stewart_climb::{ClimbConfig, ClimbError, FkMethod, Predictor, Robot, StepRule};
 use stewart_kinematics::Vector3;
-
-/// The built-in scenarios, by name.
-pub const BUILTINS: [(&str, &str); 5] = [
-    ("palm", include_str!("../../../../scenarios/palm.toml")),
-    ("pipe", include_str!("../../../../scenarios/pipe.toml")),
-    ("elbow", include_str!("../../../../scenarios/elbow.toml")),
-    ("helix", include_str!("../../../../scenarios/helix.toml")),
-    (
-        "random-palm",
-        include_str!("../../../../scenarios/random-palm.toml"),
-    ),
-];
 
 /// A scenario file as written.
 #[derive(Debug, Deserialize)]
@@ -198,26 +187,21 @@ pub fn input_error(origin: &str, e: ClimbError) -> CliError {
     CliError::input(format!("{origin}: {e}"))
 }
 
-/// The built-in scenario `name`.
-pub fn builtin(name: &str) -> Option<&'static str> {
-    BUILTINS.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
-}
-
 /// Loads `--scenario` (a path, or the name of a built-in) or the default `palm`.
 pub fn load(scenario: Option<&Path>) -> CliResult<Loaded> {
     match scenario {
-        None => parse(
-            builtin("palm").unwrap_or_default(),
-            "built-in scenario palm",
-            "palm",
-        ),
+        None => {
+            let (name, text) = builtin_scenarios::CLIMBING[0];
+            parse(text, &builtin_scenarios::origin(name), name)
+        }
         Some(p) => {
             let as_name = p
                 .to_str()
                 .filter(|s| !s.contains('/') && !s.ends_with(".toml"));
-            if let Some(text) = as_name.and_then(builtin) {
-                let name = as_name.unwrap_or_default();
-                return parse(text, &format!("built-in scenario {name}"), name);
+            if let Some(name) = as_name {
+                if let Some(text) = builtin_scenarios::find(&builtin_scenarios::CLIMBING, name) {
+                    return parse(text, &builtin_scenarios::origin(name), name);
+                }
             }
             let text = files::read_text(p)?;
             let stem = p
@@ -463,7 +447,7 @@ mod tests {
 
     #[test]
     fn every_builtin_parses_and_builds() {
-        for (name, text) in BUILTINS {
+        for (name, text) in builtin_scenarios::CLIMBING {
             let l = parse(text, name, name).unwrap_or_else(|e| panic!("{name}: {e}"));
             build_structure(&l.structure, name, false).unwrap_or_else(|e| panic!("{name}: {e}"));
         }

@@ -4,6 +4,7 @@
 //! the documented defaults of `stewart_mjcf::MassModel::default_for`; other sections (for
 //! other commands) are ignored.
 
+use crate::builtin_scenarios;
 use crate::error::{CliError, CliResult};
 use crate::files;
 use crate::geometry_file::parse_geometry;
@@ -13,18 +14,12 @@ use std::path::Path;
 use stewart_mjcf::{LegBody, MassModel, Model, RigidInertia, STANDARD_GRAVITY};
 use stewart_suspension::config::{CarSpec, EnvironmentSpec, LegsSpec, MountSpec, PlatformSpec};
 
-/// Built-in scenarios by name.
-const BUILT_IN: &[(&str, &str)] = &[(
-    "fast-feed",
-    include_str!("../../../../scenarios/fast-feed.toml"),
-)];
-
 /// The model of the scenario at `name` (a file, or a built-in name), and its origin.
 pub fn load(name: &str) -> CliResult<(Model, String)> {
     let path = Path::new(name);
     if !path.exists() {
-        if let Some((n, text)) = BUILT_IN.iter().find(|(n, _)| *n == name) {
-            let origin = format!("built-in scenario {n}");
+        if let Some(text) = builtin_scenarios::find(&builtin_scenarios::SUSPENSION, name) {
+            let origin = builtin_scenarios::origin(name);
             return Ok((parse(text, &origin)?, origin));
         }
     }

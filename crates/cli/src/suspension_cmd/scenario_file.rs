@@ -1,6 +1,7 @@
 //! Suspension scenario files: the contract's geometry under `[robot]` plus the
 //! suspension sections of `stewart_suspension::config`.
 
+use crate::builtin_scenarios;
 use crate::error::{CliError, CliResult};
 use crate::files;
 use crate::geometry_file::GeometrySpec;
@@ -10,9 +11,6 @@ use stewart_suspension::config::{
     ActuatorSpec, BaseMotionSpec, CableSpec, CarSpec, ControlSpec, EnvironmentSpec, LegsSpec,
     MountSpec, PlatformSpec, Scenario, SensorSpec, SimulationSpec, WindSpec,
 };
-
-/// The built-in reference scenario (the FAST-like feed support).
-pub const FAST_FEED: &str = include_str!("../../../../scenarios/fast-feed.toml");
 
 /// A scenario file as written.
 #[derive(Debug, Deserialize)]
@@ -79,6 +77,9 @@ pub fn parse(text: &str, origin: &str) -> CliResult<Loaded> {
 pub fn load(path: Option<&Path>) -> CliResult<Loaded> {
     match path {
         Some(p) => parse(&files::read_text(p)?, &p.display().to_string()),
-        None => parse(FAST_FEED, "built-in scenario fast-feed"),
+        None => {
+            let (name, text) = builtin_scenarios::SUSPENSION[0];
+            parse(text, &builtin_scenarios::origin(name))
+        }
     }
 }
