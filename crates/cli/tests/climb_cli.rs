@@ -1,23 +1,10 @@
 //! `stewart climb` and `stewart climb sweep` through the binary: files, JSON keys, exit codes
 //! and one-line errors.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{json_stdout, one_line_error, stewart, toml_file};
 use predicates::prelude::*;
-use std::io::Write;
-
-fn stewart() -> Command {
-    Command::cargo_bin("stewart").unwrap()
-}
-
-fn json(out: &[u8]) -> serde_json::Value {
-    serde_json::from_slice(out).expect("stdout is one JSON document")
-}
-
-fn file(text: &str) -> tempfile::NamedTempFile {
-    let mut f = tempfile::Builder::new().suffix(".toml").tempfile().unwrap();
-    f.write_all(text.as_bytes()).unwrap();
-    f
-}
 
 /// The contract's summary keys.
 const KEYS: [&str; 15] = [
@@ -48,18 +35,25 @@ fn assert_contract_keys(v: &serde_json::Value) {
     }
 }
 
+/// `stewart climb --json --structure FILE`: its summary, checked for the contract's keys.
+fn climb_structure(file: &tempfile::NamedTempFile) -> serde_json::Value {
+    let v = json_stdout(
+        stewart()
+            .args(["climb", "--json", "--structure"])
+            .arg(file.path()),
+    );
+    assert_contract_keys(&v);
+    v
+}
+
 #[test]
 fn pipe_climb_writes_every_file_and_the_contract_keys() {
     let dir = tempfile::tempdir().unwrap();
-    let out = stewart()
-        .args(["climb", "--scenario", "pipe", "--json", "--out"])
-        .arg(dir.path())
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let v = json(&out);
+    let v = json_stdout(
+        stewart()
+            .args(["climb", "--scenario", "pipe", "--json", "--out"])
+            .arg(dir.path()),
+    );
     assert_contract_keys(&v);
     assert_eq!(v["reached_top"], true);
     assert_eq!(v["stop_reason"], "reached_top");
@@ -108,14 +102,7 @@ fn human_output_without_json() {
 #[test]
 fn both_forward_kinematics_give_the_same_climb() {
     let run = |fk: &str| {
-        json(
-            &stewart()
-                .args(["climb", "--scenario", "elbow", "--json", "--fk", fk])
-                .assert()
-                .success()
-                .get_output()
-                .stdout,
-        )
+        json_stdout(stewart().args(["climb", "--scenario", "elbow", "--json", "--fk", fk]))
     };
     let (a, b) = (run("newton"), run("constraints"));
     for k in [
@@ -135,57 +122,38 @@ fn both_forward_kinematics_give_the_same_climb() {
 
 #[test]
 fn polyline_structure_file_replaces_the_scenario_structure() {
-    let t = file(
+    let t = toml_file(
         "kind = \"polyline\"\ncenterline = [[0.0, 0.0, 0.0], [0.0, 0.1, 1.5], [0.2, 0.2, 3.0], [0.3, 0.2, 4.0]]\nradius = 0.18\n",
     );
-    let v = json(
-        &stewart()
-            .args(["climb", "--json", "--structure"])
-            .arg(t.path())
-            .assert()
-            .success()
-            .get_output()
-            .stdout,
-    );
-    assert_contract_keys(&v);
+    let v = climb_structure(&t);
     assert_eq!(v["reached_top"], true);
     let len = v["structure_length_m"].as_f64().unwrap();
     assert!(len > 4.0 && len < 4.2, "{len}");
 }
 
+/// `stewart climb --structure FILE` fails with `code` and one line containing `needle`.
+fn structure_error(file: &tempfile::NamedTempFile, code: i32, needle: &str) {
+    one_line_error(
+        stewart().args(["climb", "--structure"]).arg(file.path()),
+        code,
+        needle,
+    );
+}
+
 #[test]
 fn bad_structure_values_name_file_field_and_value() {
-    let t = file("kind = \"straight\"\nlength = 5.0\nradius = -0.2\n");
+    let t = toml_file("kind = \"straight\"\nlength = 5.0\nradius = -0.2\n");
     let name = t.path().display().to_string();
-    stewart()
-        .args(["climb", "--structure"])
-        .arg(t.path())
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains(format!(
-            "error: {name}: radius = -0.2 must be > 0"
-        )))
-        .stderr(predicate::function(|s: &str| s.lines().count() == 1));
-    let t = file("kind = \"straight\"\nlength = 5.0\nradius = 0.2\ncolour = \"red\"\n");
-    stewart()
-        .args(["climb", "--structure"])
-        .arg(t.path())
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("colour"))
-        .stderr(predicate::function(|s: &str| s.lines().count() == 1));
-    let t = file("kind = \"polyline\"\ncenterline = [[0.0, 0.0, 0.0]]\nradius = 0.2\n");
-    stewart()
-        .args(["climb", "--structure"])
-        .arg(t.path())
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("at least 2 points"));
+    structure_error(&t, 2, &format!("error: {name}: radius = -0.2 must be > 0"));
+    let t = toml_file("kind = \"straight\"\nlength = 5.0\nradius = 0.2\ncolour = \"red\"\n");
+    structure_error(&t, 2, "colour");
+    let t = toml_file("kind = \"polyline\"\ncenterline = [[0.0, 0.0, 0.0]]\nradius = 0.2\n");
+    structure_error(&t, 2, "at least 2 points");
 }
 
 #[test]
 fn bad_scenario_files_are_one_line_input_errors() {
-    let s = file("[structure]\nkind = \"straight\"\nlength = 5.0\nradius = 0.2\n[sensors]\nnoise_sigma = -3.0\n");
+    let s = toml_file("[structure]\nkind = \"straight\"\nlength = 5.0\nradius = 0.2\n[sensors]\nnoise_sigma = -3.0\n");
     let name = s.path().display().to_string();
     stewart()
         .args(["climb", "--scenario"])
@@ -195,7 +163,7 @@ fn bad_scenario_files_are_one_line_input_errors() {
         .stderr(predicate::eq(format!(
             "error: {name}: sensors.noise_sigma = -3 must be >= 0\n"
         )));
-    let s = file(
+    let s = toml_file(
         "[structure]\nkind = \"straight\"\nlength = 5.0\nradius = 0.2\n[climb]\ndelta = \"big\"\n",
     );
     stewart()
@@ -217,31 +185,16 @@ fn bad_scenario_files_are_one_line_input_errors() {
 
 #[test]
 fn a_trunk_too_thick_for_the_rings_is_a_clean_failure() {
-    let t = file("kind = \"straight\"\nlength = 5.0\nradius = 0.34\n");
-    stewart()
-        .args(["climb", "--structure"])
-        .arg(t.path())
-        .assert()
-        .code(1)
-        .stderr(predicate::str::contains("does not fit"))
-        .stderr(predicate::function(|s: &str| s.lines().count() == 1));
+    let t = toml_file("kind = \"straight\"\nlength = 5.0\nradius = 0.34\n");
+    structure_error(&t, 1, "does not fit");
 }
 
 #[test]
 fn a_bend_outside_the_envelope_stops_with_a_reason() {
     // A thick pipe (0.54 m) in a 1 m bend (envelope: 4 m): the tilted ring touches it and
     // the climb stops cleanly, saying why.
-    let t = file("kind = \"arc\"\nlead_in = 1.0\nbend_radius = 1.0\nangle_deg = 90.0\nlead_out = 1.0\nradius = 0.27\n");
-    let v = json(
-        &stewart()
-            .args(["climb", "--json", "--structure"])
-            .arg(t.path())
-            .assert()
-            .success()
-            .get_output()
-            .stdout,
-    );
-    assert_contract_keys(&v);
+    let t = toml_file("kind = \"arc\"\nlead_in = 1.0\nbend_radius = 1.0\nangle_deg = 90.0\nlead_out = 1.0\nradius = 0.27\n");
+    let v = climb_structure(&t);
     assert_eq!(v["reached_top"], false);
     assert_eq!(v["stop_reason"], "collision");
 }
@@ -249,14 +202,10 @@ fn a_bend_outside_the_envelope_stops_with_a_reason() {
 #[test]
 fn small_sweep_reports_its_success_rate() {
     let dir = tempfile::tempdir().unwrap();
-    let v = json(
-        &stewart()
+    let v = json_stdout(
+        stewart()
             .args(["climb", "sweep", "--count", "3", "--json", "--out"])
-            .arg(dir.path())
-            .assert()
-            .success()
-            .get_output()
-            .stdout,
+            .arg(dir.path()),
     );
     assert_eq!(v["trunks"], 3);
     assert_eq!(v["success_rate"], 1.0);

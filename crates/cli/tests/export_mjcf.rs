@@ -4,13 +4,11 @@
 #[path = "../../mjcf/tests/common/xml.rs"]
 mod xml;
 
-use assert_cmd::Command;
+mod common;
+
+use common::stewart;
 use predicates::prelude::*;
 use std::fs;
-
-fn stewart() -> Command {
-    Command::cargo_bin("stewart").unwrap()
-}
 
 fn masses(root: &xml::Element) -> f64 {
     root.all("inertial")
@@ -122,12 +120,7 @@ fn geometry_file_is_used() {
 }
 
 fn fails_with(args: &[&str], code: i32, needle: &str) {
-    let out = stewart().args(args).assert().code(code);
-    let err = String::from_utf8(out.get_output().stderr.clone()).unwrap();
-    assert_eq!(err.lines().count(), 1, "one line: {err}");
-    assert!(err.starts_with("error: "), "{err}");
-    assert!(err.contains(needle), "{needle:?} not in {err}");
-    assert!(out.get_output().stdout.is_empty());
+    common::one_line_error(stewart().args(args), code, needle);
 }
 
 #[test]

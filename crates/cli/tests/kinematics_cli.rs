@@ -1,22 +1,10 @@
 //! The binary's kinematics commands and its handling of bad input.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{json_stdout, one_line_error, stewart, toml_file};
 use predicates::prelude::*;
 use std::io::Write;
-
-fn stewart() -> Command {
-    Command::cargo_bin("stewart").unwrap()
-}
-
-fn json(out: &[u8]) -> serde_json::Value {
-    serde_json::from_slice(out).expect("stdout is one JSON document")
-}
-
-fn file(text: &str) -> tempfile::NamedTempFile {
-    let mut f = tempfile::Builder::new().suffix(".toml").tempfile().unwrap();
-    f.write_all(text.as_bytes()).unwrap();
-    f
-}
 
 const SYMMETRIC: &str = r#"
 [rings]
@@ -31,22 +19,15 @@ max_length = 0.9
 
 #[test]
 fn ik_of_a_level_pose_matches_the_closed_form() {
-    let g = file(SYMMETRIC);
-    let out = stewart()
-        .args([
-            "ik",
-            "--geometry",
-            g.path().to_str().unwrap(),
-            "--pose",
-            "0,0,0.6,0,0,0",
-            "--json",
-        ])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let v = json(&out);
+    let g = toml_file(SYMMETRIC);
+    let v = json_stdout(stewart().args([
+        "ik",
+        "--geometry",
+        g.path().to_str().unwrap(),
+        "--pose",
+        "0,0,0.6,0,0,0",
+        "--json",
+    ]));
     let expected = (0.25f64 + 0.09 - 0.3 * 25f64.to_radians().cos() + 0.36).sqrt();
     for l in v["lengths"].as_array().unwrap() {
         assert!((l.as_f64().unwrap() - expected).abs() < 1e-14);
@@ -56,29 +37,24 @@ fn ik_of_a_level_pose_matches_the_closed_form() {
 
 #[test]
 fn ik_then_fk_round_trip_through_the_binary_for_every_method() {
-    let out = stewart()
-        .args(["ik", "--pose", "0.02,-0.01,0.64,3,-2,7", "--json"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let lengths: Vec<String> = json(&out)["lengths"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|l| format!("{:.17}", l.as_f64().unwrap()))
-        .collect();
+    let lengths: Vec<String> =
+        json_stdout(stewart().args(["ik", "--pose", "0.02,-0.01,0.64,3,-2,7", "--json"]))
+            ["lengths"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| format!("{:.17}", l.as_f64().unwrap()))
+            .collect();
     let lengths = lengths.join(",");
     for method in ["newton", "constraints", "all"] {
-        let out = stewart()
-            .args(["fk", "--lengths", &lengths, "--method", method, "--json"])
-            .assert()
-            .success()
-            .get_output()
-            .stdout
-            .clone();
-        let v = json(&out);
+        let v = json_stdout(stewart().args([
+            "fk",
+            "--lengths",
+            &lengths,
+            "--method",
+            method,
+            "--json",
+        ]));
         assert_eq!(v["method"], method);
         let sols = v["solutions"].as_array().unwrap();
         let hit = sols.iter().any(|s| {
@@ -104,14 +80,7 @@ fn batch_solves_rows_and_reports_time_and_failures() {
     writeln!(csv, "0.65,0.66,0.64,0.67,0.65,0.66").unwrap();
     writeln!(csv, "0.651,0.66,0.641,0.67,0.65,0.662").unwrap();
     writeln!(csv, "0.65,0.66,0.64,0.67,0.65,3.0").unwrap();
-    let out = stewart()
-        .args(["fk", "--batch", csv.path().to_str().unwrap(), "--json"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let v = json(&out);
+    let v = json_stdout(stewart().args(["fk", "--batch", csv.path().to_str().unwrap(), "--json"]));
     assert_eq!(v["rows"], 3);
     assert_eq!(v["solved"], 2);
     assert_eq!(v["failures"][0]["line"], 4);
@@ -168,14 +137,7 @@ fn bad_input_gives_one_error_line_and_exit_code_2() {
         (vec!["frobnicate".into()], "frobnicate"),
     ];
     for (args, needle) in cases {
-        let a = stewart().args(&args).assert().code(2);
-        let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
-        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
-        assert!(
-            err.starts_with("error: ") && err.contains(needle),
-            "{args:?}: {err}"
-        );
-        assert!(!err.contains("panicked"));
+        one_line_error(stewart().args(&args), 2, needle);
     }
 }
 
@@ -190,23 +152,21 @@ fn bad_geometry_files_name_the_file_and_field() {
         ("[joints]\nbase = [[0,0,0],[0,0,0],[0,1,0],[1,1,0],[2,1,0],[3,1,0]]\nplatform = [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[2,1,0],[3,3,0]]\n", "coincide"),
     ];
     for (text, needle) in cases {
-        let g = file(text);
+        let g = toml_file(text);
         let path = g.path().to_str().unwrap().to_string();
-        let a = stewart()
-            .args(["ik", "--geometry", &path, "--pose", "0,0,0.6,0,0,0"])
-            .assert()
-            .code(2)
-            .stderr(predicate::str::contains(needle))
-            .stderr(predicate::str::contains(path.as_str()));
-        let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
-        assert_eq!(err.lines().count(), 1, "{err}");
+        let err = one_line_error(
+            stewart().args(["ik", "--geometry", &path, "--pose", "0,0,0.6,0,0,0"]),
+            2,
+            needle,
+        );
+        assert!(err.contains(path.as_str()), "{err}");
     }
 }
 
 #[test]
 fn unreachable_lengths_exit_with_code_1() {
     // Within wide actuator limits, but no pose has five legs of 0.6 m and one of 3 m.
-    let g = file(&SYMMETRIC.replace("max_length = 0.9", "max_length = 5.0"));
+    let g = toml_file(&SYMMETRIC.replace("max_length = 0.9", "max_length = 5.0"));
     stewart()
         .args([
             "fk",
@@ -222,14 +182,7 @@ fn unreachable_lengths_exit_with_code_1() {
 
 #[test]
 fn bench_prints_the_contract_keys() {
-    let out = stewart()
-        .args(["bench", "--poses", "20", "--json"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let v = json(&out);
+    let v = json_stdout(stewart().args(["bench", "--poses", "20", "--json"]));
     for k in [
         "ik_ns",
         "fk_newton_warm_ns",
@@ -254,7 +207,7 @@ fn fk_refuses_lengths_outside_the_actuator_limits() {
 
 #[test]
 fn nan_in_a_geometry_file_names_the_joint() {
-    let g = file("[joints]\nbase = [[0.5,0,0],[0,0.5,0],[-0.5,0,0],[0,-0.5,0],[0.3,0.3,0],[-0.3,0.3,0]]\nplatform = [[0.5,0,0],[0,0.5,0],[-0.5,0,0],[0,-0.5,0],[0.3,nan,0],[-0.3,0.3,0]]\n");
+    let g = toml_file("[joints]\nbase = [[0.5,0,0],[0,0.5,0],[-0.5,0,0],[0,-0.5,0],[0.3,0.3,0],[-0.3,0.3,0]]\nplatform = [[0.5,0,0],[0,0.5,0],[-0.5,0,0],[0,-0.5,0],[0.3,nan,0],[-0.3,0.3,0]]\n");
     stewart()
         .args([
             "ik",
@@ -271,14 +224,7 @@ fn nan_in_a_geometry_file_names_the_joint() {
 #[test]
 fn batch_writes_csv_with_header_guesses_and_out_file() {
     let ik = |pose: &str| -> Vec<f64> {
-        let out = stewart()
-            .args(["ik", "--pose", pose, "--json"])
-            .assert()
-            .success()
-            .get_output()
-            .stdout
-            .clone();
-        json(&out)["lengths"]
+        json_stdout(stewart().args(["ik", "--pose", pose, "--json"]))["lengths"]
             .as_array()
             .unwrap()
             .iter()

@@ -1,21 +1,13 @@
 //! `stewart suspension`: exit codes, one-line errors, files written, contract keys.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{json_stdout, stewart};
 use serde_json::Value;
 use std::fs;
 
-fn stewart() -> Command {
-    Command::cargo_bin("stewart").unwrap()
-}
-
 fn json_of(args: &[&str]) -> Value {
-    let out = stewart().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+    json_stdout(stewart().args(args))
 }
 
 fn number(v: &Value, path: &[&str]) -> f64 {
@@ -168,12 +160,7 @@ fn compare_runs_all_controllers_on_the_same_wind() {
 }
 
 fn one_line_error(args: &[&str], code: i32, needle: &str) {
-    let out = stewart().args(args).output().unwrap();
-    assert_eq!(out.status.code(), Some(code), "{args:?}");
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(err.lines().count(), 1, "one line: {err}");
-    assert!(err.starts_with("error: ") && err.contains(needle), "{err}");
-    assert!(out.stdout.is_empty());
+    common::one_line_error(stewart().args(args), code, needle);
 }
 
 #[test]
