@@ -2,15 +2,17 @@
 //! lengths over time, the centring error and the clearance along the structure.
 
 use crate::error::CliResult;
-use crate::output;
-use crate::plot::{padded_range, plot_error};
+use crate::plot::{
+    draw_legend, labelled_line, line_glyph, linear_chart, padded_range, plot_error, write_svg,
+    Area, Axes, Frame, LinearChart, FONT,
+};
 use plotters::prelude::*;
+use std::ops::Range;
 use std::path::Path;
 use stewart_climb::rings::Ring;
 use stewart_climb::structure::Structure;
-use stewart_climb::{ClimbRun, Robot};
+use stewart_climb::{ClimbRun, PoseRow, Robot};
 
-const FONT: &str = "sans-serif";
 const RING1: RGBColor = RGBColor(31, 119, 180);
 const RING2: RGBColor = RGBColor(214, 39, 40);
 const TRUNK: RGBColor = RGBColor(140, 110, 80);
@@ -22,6 +24,28 @@ const LEGS: [RGBColor; 6] = [
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
 ];
+
+/// The frame of the projections in `path.svg`.
+const VIEW: Frame = Frame {
+    caption: 18,
+    margin: 12,
+    x_labels: 40,
+    y_labels: 56,
+};
+/// The frame of the panels in `legs.svg`.
+const LEG_PANEL: Frame = Frame {
+    caption: 20,
+    margin: 14,
+    x_labels: 44,
+    y_labels: 64,
+};
+/// The frame of the panels in `centering.svg`.
+const STEP_PANEL: Frame = Frame {
+    caption: 20,
+    margin: 14,
+    x_labels: 40,
+    y_labels: 64,
+};
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     padded_range(values, 0.06, 1e-6)
@@ -57,10 +81,7 @@ pub fn path(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
         .iter()
         .map(|p| p.ring2.translation.vector.into())
         .collect();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1500, 900)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
+    write_svg(file, (1500, 900), |root| {
         let (title, body) = root.split_vertically(40);
         title
             .titled(
@@ -79,19 +100,13 @@ pub fn path(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
             let ys = range(axis.iter().flat_map(|a| [a[j] - a[3], a[j] + a[3]]));
             let aspect = if j == 2 { 2.2 } else { 1.0 };
             let (xs, ys) = square(xs, ys, aspect);
-            let mut chart = ChartBuilder::on(panel)
-                .caption(name, (FONT, 18))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(56)
-                .build_cartesian_2d(xs.0..xs.1, ys.0..ys.1)
-                .map_err(plot_error)?;
-            chart
-                .configure_mesh()
-                .x_desc(xl)
-                .y_desc(yl)
-                .draw()
-                .map_err(plot_error)?;
+            let axes = Axes {
+                x: xs.0..xs.1,
+                y: ys.0..ys.1,
+                x_desc: xl,
+                y_desc: yl,
+            };
+            let mut chart = linear_chart(panel, &VIEW, name, axes)?;
             if j == 2 {
                 // Outline: the axis offset by ± radius across the view.
                 for side in [-1.0, 1.0] {
@@ -110,9 +125,7 @@ pub fn path(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
                 ))
                 .map_err(plot_error)?
                 .label("structure axis")
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], TRUNK.stroke_width(2))
-                });
+                .legend(line_glyph(TRUNK.stroke_width(2)));
             chart
                 .draw_series(
                     r1.iter()
@@ -129,26 +142,17 @@ pub fn path(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
                 .map_err(plot_error)?
                 .label("ring 2")
                 .legend(|(x, y)| Circle::new((x + 10, y), 3, RING2.filled()));
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(plot_error)?;
+            draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
-    }
-    output::write_atomic(file, svg.as_bytes())
+        Ok(())
+    })
 }
 
 /// `legs.svg`: the six actuator commands over time with the stroke limits: the whole climb,
 /// and its first two minutes where the synchronized trapezoidal profiles can be seen.
 pub fn legs(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
     let t_end = run.commands.last().map(|r| r.time).unwrap_or(1.0).max(1e-3);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1400, 900)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
+    write_svg(file, (1400, 900), |root| {
         let (top, bottom) = root.split_vertically(450);
         leg_panel(
             &top,
@@ -163,13 +167,12 @@ pub fn legs(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
             run,
             t_end.min(120.0),
             "First two minutes: synchronized trapezoidal profiles, clamp swaps as flat steps",
-        )?;
-    }
-    output::write_atomic(file, svg.as_bytes())
+        )
+    })
 }
 
 fn leg_panel(
-    area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    area: &Area<'_>,
     robot: &Robot,
     run: &ClimbRun,
     t_max: f64,
@@ -182,56 +185,70 @@ fn leg_panel(
         Some(l) => range([l.min, l.max].into_iter()),
         None => range(rows.iter().flat_map(|r| r.lengths)),
     };
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, (FONT, 20))
-        .margin(14)
-        .x_label_area_size(44)
-        .y_label_area_size(64)
-        .build_cartesian_2d(0.0..t_max, lo..hi)
-        .map_err(plot_error)?;
-    chart
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc("leg length (m)")
-        .draw()
-        .map_err(plot_error)?;
+    let axes = Axes {
+        x: 0.0..t_max,
+        y: lo..hi,
+        x_desc: "time (s)",
+        y_desc: "leg length (m)",
+    };
+    let mut chart = linear_chart(area, &LEG_PANEL, title, axes)?;
     for (i, color) in LEGS.iter().enumerate() {
-        chart
-            .draw_series(LineSeries::new(
-                rows.iter().step_by(every).map(|r| (r.time, r.lengths[i])),
-                color,
-            ))
-            .map_err(plot_error)?
-            .label(format!("l{}", i + 1))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        labelled_line(
+            &mut chart,
+            rows.iter().step_by(every).map(|r| (r.time, r.lengths[i])),
+            color,
+            format!("l{}", i + 1),
+        )?;
     }
     if let Some(l) = limits {
         for (v, name) in [(l.min, "min length"), (l.max, "max length")] {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    [(0.0, v), (t_max, v)],
-                    8,
-                    6,
-                    BLACK.stroke_width(1),
-                ))
-                .map_err(plot_error)?
-                .label(name)
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+            dashed_level(&mut chart, 0.0..t_max, v, name)?;
         }
     }
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
+}
+
+/// A dashed black horizontal line at height `y` across `x`, named `label` in the legend.
+fn dashed_level(chart: &mut LinearChart<'_, '_>, x: Range<f64>, y: f64, label: &str) -> CliResult {
     chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(plot_error)
+        .draw_series(DashedLineSeries::new(
+            [(x.start, y), (x.end, y)],
+            8,
+            6,
+            BLACK.stroke_width(1),
+        ))
+        .map_err(plot_error)?
+        .label(label)
+        .legend(line_glyph(BLACK));
+    Ok(())
+}
+
+/// The moving ring's position after each step drawn as dots, one colour per ring, at
+/// `point(pose)`.
+fn ring_dots(
+    chart: &mut LinearChart<'_, '_>,
+    run: &ClimbRun,
+    point: impl Fn(&PoseRow) -> (f64, f64),
+) -> CliResult {
+    for (ring, color, label) in [(Ring::One, RING1, "ring 1"), (Ring::Two, RING2, "ring 2")] {
+        chart
+            .draw_series(
+                run.poses
+                    .iter()
+                    .filter(|p| p.moving == ring)
+                    .map(|p| Circle::new(point(p), 2, color.filled())),
+            )
+            .map_err(plot_error)?
+            .label(label)
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+    }
+    Ok(())
 }
 
 /// `centering.svg`: after each step, the moving ring's distance from the true axis and the
 /// smallest ring clearance along the step, against the ring's position along the structure.
 pub fn centering(file: &Path, run: &ClimbRun) -> CliResult<()> {
-    let at = |p: &stewart_climb::PoseRow| {
+    let at = |p: &PoseRow| {
         if p.moving == Ring::One {
             p.ring1_s
         } else {
@@ -239,10 +256,7 @@ pub fn centering(file: &Path, run: &ClimbRun) -> CliResult<()> {
         }
     };
     let (s_lo, s_hi) = range(run.poses.iter().map(at));
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1400, 800)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
+    write_svg(file, (1400, 800), |root| {
         let (top, bottom) = root.split_vertically(400);
         let err_hi = run
             .poses
@@ -250,87 +264,27 @@ pub fn centering(file: &Path, run: &ClimbRun) -> CliResult<()> {
             .map(|p| p.centering_error * 1e3)
             .fold(1.0, f64::max)
             * 1.1;
-        let mut chart = ChartBuilder::on(&top)
-            .caption(
-                "Centring error of the moving ring after each step",
-                (FONT, 20),
-            )
-            .margin(14)
-            .x_label_area_size(40)
-            .y_label_area_size(64)
-            .build_cartesian_2d(s_lo..s_hi, 0.0..err_hi)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("position along the structure (m)")
-            .y_desc("distance from the true axis (mm)")
-            .draw()
-            .map_err(plot_error)?;
-        for (ring, color, label) in [(Ring::One, RING1, "ring 1"), (Ring::Two, RING2, "ring 2")] {
-            chart
-                .draw_series(
-                    run.poses
-                        .iter()
-                        .filter(|p| p.moving == ring)
-                        .map(|p| Circle::new((at(p), p.centering_error * 1e3), 2, color.filled())),
-                )
-                .map_err(plot_error)?
-                .label(label)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_error)?;
+        let axes = Axes {
+            x: s_lo..s_hi,
+            y: 0.0..err_hi,
+            x_desc: "position along the structure (m)",
+            y_desc: "distance from the true axis (mm)",
+        };
+        let title = "Centring error of the moving ring after each step";
+        let mut chart = linear_chart(&top, &STEP_PANEL, title, axes)?;
+        ring_dots(&mut chart, run, |p| (at(p), p.centering_error * 1e3))?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         let (c_lo, c_hi) = range(run.poses.iter().map(|p| p.clearance * 1e3).chain([0.0]));
-        let mut chart = ChartBuilder::on(&bottom)
-            .caption(
-                "Smallest clearance between the moving ring's inner face and the bark envelope",
-                (FONT, 20),
-            )
-            .margin(14)
-            .x_label_area_size(40)
-            .y_label_area_size(64)
-            .build_cartesian_2d(s_lo..s_hi, c_lo..c_hi)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("position along the structure (m)")
-            .y_desc("clearance (mm)")
-            .draw()
-            .map_err(plot_error)?;
-        for (ring, color, label) in [(Ring::One, RING1, "ring 1"), (Ring::Two, RING2, "ring 2")] {
-            chart
-                .draw_series(
-                    run.poses
-                        .iter()
-                        .filter(|p| p.moving == ring)
-                        .map(|p| Circle::new((at(p), p.clearance * 1e3), 2, color.filled())),
-                )
-                .map_err(plot_error)?
-                .label(label)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
-        }
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(s_lo, 0.0), (s_hi, 0.0)],
-                8,
-                6,
-                BLACK.stroke_width(1),
-            ))
-            .map_err(plot_error)?
-            .label("contact")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_error)?;
-    }
-    output::write_atomic(file, svg.as_bytes())
+        let axes = Axes {
+            x: s_lo..s_hi,
+            y: c_lo..c_hi,
+            x_desc: "position along the structure (m)",
+            y_desc: "clearance (mm)",
+        };
+        let title = "Smallest clearance between the moving ring's inner face and the bark envelope";
+        let mut chart = linear_chart(&bottom, &STEP_PANEL, title, axes)?;
+        ring_dots(&mut chart, run, |p| (at(p), p.clearance * 1e3))?;
+        dashed_level(&mut chart, s_lo..s_hi, 0.0, "contact")?;
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight)
+    })
 }

@@ -1,14 +1,16 @@
 //! SVG plots of suspension runs: displacements over time, RMS bars, base-motion spectrum.
 
 use crate::error::CliResult;
-use crate::output;
-use crate::plot::{padded_range, plot_error};
+use crate::plot::{
+    draw_legend, labelled_line, line_glyph, linear_chart, padded_range, plot_error, write_svg,
+    Axes, Frame, LinearChart, FONT,
+};
 use plotters::prelude::*;
 use std::path::Path;
 use stewart_suspension::build::System;
 use stewart_suspension::config::ControllerKind;
 use stewart_suspension::metrics::{SPEC_ORIENTATION_DEG, SPEC_POSITION_M};
-use stewart_suspension::sim::Run;
+use stewart_suspension::sim::{Record, Run};
 use stewart_suspension::spectrum::welch;
 
 const AXES: [(&str, RGBColor); 3] = [
@@ -16,96 +18,69 @@ const AXES: [(&str, RGBColor); 3] = [
     ("y", RGBColor(214, 39, 40)),
     ("z", RGBColor(44, 160, 44)),
 ];
-const FONT: &str = "sans-serif";
+/// The frame of the panels in `displacement.svg`.
+const TIME_PANEL: Frame = Frame {
+    caption: 18,
+    margin: 12,
+    x_labels: 36,
+    y_labels: 64,
+};
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     padded_range(values, 0.08, 1e-9)
 }
 
-fn save(path: &Path, svg: String) -> CliResult<()> {
-    output::write_atomic(path, svg.as_bytes())
+/// The x, y and z components `value(record, k)` over time, one line each.
+fn axis_lines<'a, 'b: 'a, 'r>(
+    chart: &mut LinearChart<'a, 'b>,
+    records: impl Iterator<Item = &'r Record> + Clone,
+    value: impl Fn(&Record, usize) -> f64,
+) -> CliResult {
+    for (k, (name, color)) in AXES.iter().enumerate() {
+        let points = records.clone().map(|r| (r.time, value(r, k)));
+        labelled_line(chart, points, color, *name)?;
+    }
+    Ok(())
 }
 
 /// Car displacement and receiver position error over time, one row per controller.
 pub fn displacement(path: &Path, runs: &[(ControllerKind, &Run)]) -> CliResult<()> {
-    let mut svg = String::new();
-    {
-        let rows = runs.len().max(1);
-        let root = SVGBackend::with_string(&mut svg, (1400, 320 * rows as u32)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
+    let rows = runs.len().max(1);
+    write_svg(path, (1400, 320 * rows as u32), |root| {
         let panels = root.split_evenly((rows, 2));
         for (row, (kind, run)) in runs.iter().enumerate() {
             // Every sample for the ranges, at most ~3000 points per curve for the lines.
             let stride = (run.records.len() / 3000).max(1);
-            let shown = || run.records.iter().step_by(stride);
+            let shown = run.records.iter().step_by(stride);
             let t_end = run.records.last().map(|r| r.time).unwrap_or(1.0);
             let (lo, hi) = range(run.records.iter().flat_map(|r| r.base_offset));
-            let mut chart = ChartBuilder::on(&panels[2 * row])
-                .caption(
-                    format!(
-                        "{}: cable car displacement from its design position",
-                        kind.name()
-                    ),
-                    (FONT, 18),
-                )
-                .margin(12)
-                .x_label_area_size(36)
-                .y_label_area_size(64)
-                .build_cartesian_2d(0.0..t_end, lo..hi)
-                .map_err(plot_error)?;
-            chart
-                .configure_mesh()
-                .x_desc("time (s)")
-                .y_desc("displacement (m)")
-                .draw()
-                .map_err(plot_error)?;
-            for (k, (name, color)) in AXES.iter().enumerate() {
-                chart
-                    .draw_series(LineSeries::new(
-                        shown().map(|r| (r.time, r.base_offset[k])),
-                        color,
-                    ))
-                    .map_err(plot_error)?
-                    .label(*name)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-            }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(plot_error)?;
+            let axes = Axes {
+                x: 0.0..t_end,
+                y: lo..hi,
+                x_desc: "time (s)",
+                y_desc: "displacement (m)",
+            };
+            let title = format!(
+                "{}: cable car displacement from its design position",
+                kind.name()
+            );
+            let mut chart = linear_chart(&panels[2 * row], &TIME_PANEL, title, axes)?;
+            axis_lines(&mut chart, shown.clone(), |r, k| r.base_offset[k])?;
+            draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
             let (lo, hi) = range(
                 run.records
                     .iter()
                     .flat_map(|r| r.platform_error.map(|v| v * 1e3)),
             );
-            let mut chart = ChartBuilder::on(&panels[2 * row + 1])
-                .caption(
-                    format!("{}: receiver position error", kind.name()),
-                    (FONT, 18),
-                )
-                .margin(12)
-                .x_label_area_size(36)
-                .y_label_area_size(64)
-                .build_cartesian_2d(0.0..t_end, lo.min(-4.5)..hi.max(4.5))
-                .map_err(plot_error)?;
-            chart
-                .configure_mesh()
-                .x_desc("time (s)")
-                .y_desc("error (mm)")
-                .draw()
-                .map_err(plot_error)?;
-            for (k, (name, color)) in AXES.iter().enumerate() {
-                chart
-                    .draw_series(LineSeries::new(
-                        shown().map(|r| (r.time, r.platform_error[k] * 1e3)),
-                        color,
-                    ))
-                    .map_err(plot_error)?
-                    .label(*name)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-            }
+            let axes = Axes {
+                x: 0.0..t_end,
+                y: lo.min(-4.5)..hi.max(4.5),
+                x_desc: "time (s)",
+                y_desc: "error (mm)",
+            };
+            let title = format!("{}: receiver position error", kind.name());
+            let mut chart = linear_chart(&panels[2 * row + 1], &TIME_PANEL, title, axes)?;
+            axis_lines(&mut chart, shown, |r, k| r.platform_error[k] * 1e3)?;
             let spec = SPEC_POSITION_M * 1e3;
             for s in [spec, -spec] {
                 chart
@@ -115,25 +90,16 @@ pub fn displacement(path: &Path, runs: &[(ControllerKind, &Run)]) -> CliResult<(
                     ))
                     .map_err(plot_error)?;
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(plot_error)?;
+            draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
         }
-        root.present().map_err(plot_error)?;
-    }
-    save(path, svg)
+        Ok(())
+    })
 }
 
 /// RMS of the car's motion and the receivers' error for each controller (log scale),
 /// position and orientation side by side, with the specification.
 pub fn rms_bars(path: &Path, runs: &[(ControllerKind, &Run)]) -> CliResult<()> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1300, 520)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
+    write_svg(path, (1300, 520), |root| {
         let panels = root.split_evenly((1, 2));
         let n = runs.len();
         let base = RGBColor(120, 120, 120);
@@ -212,41 +178,29 @@ pub fn rms_bars(path: &Path, runs: &[(ControllerKind, &Run)]) -> CliResult<()> {
                     )))
                     .map_err(plot_error)?;
             }
-            chart
-                .draw_series(LineSeries::new(
-                    vec![(0.0, *spec), (n as f64, *spec)],
-                    RED.stroke_width(2),
-                ))
-                .map_err(plot_error)?
-                .label("receiver specification")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(0.0, lo), (0.0, lo)],
-                    base.filled(),
-                )))
-                .map_err(plot_error)?
-                .label("cable car")
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], base.filled()));
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(0.0, lo), (0.0, lo)],
-                    recv.filled(),
-                )))
-                .map_err(plot_error)?
-                .label("receivers (error)")
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], recv.filled()));
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(plot_error)?;
+            labelled_line(
+                &mut chart,
+                vec![(0.0, *spec), (n as f64, *spec)],
+                RED.stroke_width(2),
+                "receiver specification",
+            )?;
+            // Empty bars, only for their legend entries.
+            for (color, label) in [(base, "cable car"), (recv, "receivers (error)")] {
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(0.0, lo), (0.0, lo)],
+                        color.filled(),
+                    )))
+                    .map_err(plot_error)?
+                    .label(label)
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 20, y + 5)], color.filled())
+                    });
+            }
+            draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
-        root.present().map_err(plot_error)?;
-    }
-    save(path, svg)
+        Ok(())
+    })
 }
 
 /// Power spectral density of the car's displacement, with the natural frequencies.
@@ -264,10 +218,7 @@ pub fn spectrum(path: &Path, run: &Run, sys: &System) -> CliResult<()> {
             welch(&x, fs, segment, 1.0)
         })
         .collect();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1000, 560)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
+    write_svg(path, (1000, 560), |root| {
         let positive = curves
             .iter()
             .flat_map(|c| c.1.iter().copied())
@@ -278,7 +229,7 @@ pub fn spectrum(path: &Path, run: &Run, sys: &System) -> CliResult<()> {
         } else {
             (1e-9, 1.0)
         };
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(
                 "Spectrum of the cable car's displacement, with the suspension modes",
                 (FONT, 20),
@@ -295,19 +246,13 @@ pub fn spectrum(path: &Path, run: &Run, sys: &System) -> CliResult<()> {
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()
             .map_err(plot_error)?;
-        for (k, (name, color)) in AXES.iter().enumerate() {
-            let (f, p) = &curves[k];
-            chart
-                .draw_series(LineSeries::new(
-                    f.iter()
-                        .zip(p.iter())
-                        .filter(|(_, v)| **v > 0.0)
-                        .map(|(a, b)| (*a, *b)),
-                    color,
-                ))
-                .map_err(plot_error)?
-                .label(format!("{name} displacement"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        for ((name, color), (f, p)) in AXES.iter().zip(&curves) {
+            let points = f
+                .iter()
+                .zip(p.iter())
+                .filter(|(_, v)| **v > 0.0)
+                .map(|(a, b)| (*a, *b));
+            labelled_line(&mut chart, points, color, format!("{name} displacement"))?;
         }
         for (n, f) in sys.modes.frequencies.iter().enumerate() {
             if *f < 1.0 {
@@ -318,17 +263,10 @@ pub fn spectrum(path: &Path, run: &Run, sys: &System) -> CliResult<()> {
                 if n == 0 {
                     series
                         .label("natural frequencies (legs locked)")
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                        .legend(line_glyph(style));
                 }
             }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
-    save(path, svg)
+        draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)
+    })
 }
