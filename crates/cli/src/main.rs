@@ -12,6 +12,7 @@ mod geometry_file;
 mod ik_cmd;
 mod output;
 mod plot;
+mod progress;
 mod suspension_cmd;
 
 use clap::{Parser, Subcommand};

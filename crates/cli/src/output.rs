@@ -64,3 +64,8 @@ pub fn json_string<T: serde::Serialize>(value: &T) -> CliResult<String> {
         })
         .map_err(|e| CliError::compute(format!("cannot serialize JSON: {e}")))
 }
+
+/// Writes `value` as pretty JSON (see [`json_string`]) to `path` atomically.
+pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> CliResult<()> {
+    write_atomic(path, json_string(value)?.as_bytes())
+}

@@ -11,8 +11,7 @@ mod tables;
 
 use crate::error::{CliError, CliResult};
 use crate::output;
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use crate::progress::{self, Count};
 use std::path::PathBuf;
 use stewart_climb::climb_with_progress;
 
@@ -79,19 +78,6 @@ pub fn run(args: &ClimbArgs) -> CliResult {
     }
 }
 
-/// A progress bar on stderr, only for a terminal and not in JSON mode.
-fn progress_bar(json: bool, total: u64, label: &str) -> Option<ProgressBar> {
-    if json || !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let pb = ProgressBar::new(total);
-    if let Ok(style) = ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} {elapsed}") {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb.set_prefix(label.to_string());
-    Some(pb)
-}
-
 fn single(a: &RunArgs) -> CliResult {
     let mut loaded = scenario::load(a.scenario.as_deref())?;
     if let Some(p) = &a.structure {
@@ -118,7 +104,7 @@ fn single(a: &RunArgs) -> CliResult {
         output::create_dir(d)?;
         output::remove_stale(d, &FILES)?;
     }
-    let pb = progress_bar(a.json, 100, &format!("climb {}", loaded.name));
+    let pb = progress::bar(a.json, 100, &format!("climb {}", loaded.name), Count::OutOf);
     let mut last = 0;
     let mut tick = |f: f64| {
         if let Some(pb) = &pb {
@@ -169,10 +155,7 @@ fn single(a: &RunArgs) -> CliResult {
         plots::path(&d.join("path.svg"), &structure, &run)?;
         plots::legs(&d.join("legs.svg"), &loaded.robot, &run)?;
         plots::centering(&d.join("centering.svg"), &run)?;
-        output::write_atomic(
-            &d.join("summary.json"),
-            output::json_string(&summary)?.as_bytes(),
-        )?;
+        output::write_json(&d.join("summary.json"), &summary)?;
     }
     if a.json {
         emit(&output::json_string(&summary)?);

@@ -1,8 +1,9 @@
 //! `stewart climb sweep`: random palms of the envelope, climbed in parallel.
 
-use super::{progress_bar, scenario};
+use super::scenario;
 use crate::error::{CliError, CliResult};
 use crate::output;
+use crate::progress::{self, Count};
 use serde_json::json;
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -48,7 +49,7 @@ pub fn run(a: &SweepArgs) -> CliResult {
         output::create_dir(d)?;
         output::remove_stale(d, &FILES)?;
     }
-    let pb = progress_bar(a.json, a.count, "sweep");
+    let pb = progress::bar(a.json, a.count, "sweep", Count::OutOf);
     let tick = || {
         if let Some(pb) = &pb {
             pb.inc(1);
@@ -67,10 +68,7 @@ pub fn run(a: &SweepArgs) -> CliResult {
     let doc = report_json(&report, &loaded.name);
     if let Some(d) = &a.out {
         output::write_atomic(&d.join("sweep.csv"), csv(&report).as_bytes())?;
-        output::write_atomic(
-            &d.join("summary.json"),
-            output::json_string(&doc)?.as_bytes(),
-        )?;
+        output::write_json(&d.join("summary.json"), &doc)?;
     }
     if a.json {
         super::emit(&output::json_string(&doc)?);

@@ -5,7 +5,7 @@ mod scenario;
 
 use crate::error::{CliError, CliResult};
 use crate::geometry_file::load_geometry;
-use crate::output::{json_string, write_atomic};
+use crate::output::{write_atomic, write_json};
 use clap::ValueEnum;
 use std::path::{Path, PathBuf};
 use stewart_mjcf::{
@@ -208,5 +208,5 @@ fn write_reference(args: &MjcfArgs, model: &Model, path: &Path) -> CliResult {
     };
     let r = reference(model, &options)
         .map_err(|e| CliError::compute(format!("reference numbers: {e}")))?;
-    write_atomic(path, json_string(&r)?.as_bytes())
+    write_json(path, &r)
 }

@@ -10,10 +10,10 @@ mod series;
 
 use crate::error::{CliError, CliResult};
 use crate::output;
-use indicatif::{ProgressBar, ProgressStyle};
+use crate::progress::{self, Count};
+use indicatif::ProgressBar;
 use rayon::prelude::*;
 use serde_json::json;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use stewart_suspension::build::{build, System};
 use stewart_suspension::config::ControllerKind;
@@ -128,18 +128,6 @@ fn parse_controller(name: &str) -> CliResult<ControllerKind> {
     })
 }
 
-fn progress_bar(json: bool, total: u64, label: &str) -> Option<ProgressBar> {
-    if json || !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let pb = ProgressBar::new(total);
-    if let Ok(style) = ProgressStyle::with_template("{prefix} [{bar:40}] {pos}% {elapsed}") {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb.set_prefix(label.to_string());
-    Some(pb)
-}
-
 fn run_one(
     sys: &System,
     kind: ControllerKind,
@@ -195,7 +183,7 @@ fn single(c: &CommonArgs, controller: Option<&str>) -> CliResult {
         None => sys.scenario.control.controller,
     };
     prepare_out(c.out.as_deref(), &RUN_FILES)?;
-    let pb = progress_bar(c.json, 100, kind.name());
+    let pb = progress::bar(c.json, 100, kind.name(), Count::Percent);
     let run = run_one(&sys, kind, &base, pb.as_ref())?;
     if let Some(pb) = pb {
         pb.finish_and_clear();
@@ -208,10 +196,7 @@ fn single(c: &CommonArgs, controller: Option<&str>) -> CliResult {
         )?;
         plots::displacement(&d.join("displacement.svg"), &[(kind, &run)])?;
         plots::spectrum(&d.join("spectrum.svg"), &run, &sys)?;
-        output::write_atomic(
-            &d.join("summary.json"),
-            output::json_string(&summary)?.as_bytes(),
-        )?;
+        output::write_json(&d.join("summary.json"), &summary)?;
     }
     if c.json {
         print!("{}", output::json_string(&summary)?);
@@ -224,7 +209,7 @@ fn single(c: &CommonArgs, controller: Option<&str>) -> CliResult {
 fn compare(c: &CommonArgs) -> CliResult {
     let (sys, loaded, base) = prepare(c)?;
     prepare_out(c.out.as_deref(), &COMPARE_FILES)?;
-    let pb = progress_bar(c.json, 100, "compare");
+    let pb = progress::bar(c.json, 100, "compare", Count::Percent);
     let results: Vec<CliResult<Run>> = ControllerKind::ALL
         .par_iter()
         .map(|&k| {
@@ -270,10 +255,7 @@ fn compare(c: &CommonArgs) -> CliResult {
         if let Some((_, free)) = pairs.iter().find(|(k, _)| *k == ControllerKind::None) {
             plots::spectrum(&d.join("spectrum.svg"), free, &sys)?;
         }
-        output::write_atomic(
-            &d.join("summary.json"),
-            output::json_string(&doc)?.as_bytes(),
-        )?;
+        output::write_json(&d.join("summary.json"), &doc)?;
     }
     if c.json {
         print!("{}", output::json_string(&doc)?);
