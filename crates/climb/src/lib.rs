@@ -36,5 +36,5 @@ pub mod trajectory;
 pub use config::{ClimbConfig, FkMethod, Predictor, StepRule};
 pub use error::ClimbError;
 pub use report::{ClimbRun, CommandRow, Event, PoseRow, StopReason, Summary};
-pub use robot::{Drive, Encoders, Rangers, RingBody, Robot};
+pub use robot::{Drive, Encoders, JointLimits, Rangers, RingBody, Robot};
 pub use sim::{climb, climb_with_progress};

@@ -8,17 +8,17 @@
 //! 4. inverse kinematics (eqs. 2–3) → leg lengths;
 //! 5. the path planner sends them ([`crate::trajectory`]); repeat from 1 until
 //!    `L_max − max(C_i) ≤ Δ` (extension) or `min(C_i) − L_min ≤ Δ` (retraction), or the
-//!    next pose would leave the stroke or be near-singular;
+//!    next pose would leave the stroke, exceed a joint's angular range or be near-singular;
 //! 6. swap the clamps and start again with the other ring.
 
 use crate::config::{ClimbConfig, FkMethod, Predictor};
 use crate::correction::{correct, Correction, CorrectionMethod};
 use crate::prediction::{predict, predict_along};
 use crate::rings::{free_pose, kinematic_pose, Ring};
-use crate::robot::Rangers;
+use crate::robot::{JointLimits, Rangers};
 use crate::sensor::Echo;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
-use stewart_kinematics::{conditioning, fk, leg_lengths, Geometry, LegLimits};
+use stewart_kinematics::{conditioning, fk, joint_angles, leg_lengths, Geometry, LegLimits};
 
 /// A step the planner wants executed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,6 +40,8 @@ pub struct PlannedStep {
 pub enum Refusal {
     /// The next pose would take a leg out of its stroke.
     Stroke,
+    /// The next pose would lean a leg beyond its joints' range.
+    JointLimit,
     /// The next pose is near-singular.
     Singular,
     /// The prediction is undefined (eq. 7 degenerate).
@@ -62,6 +64,7 @@ pub struct Planner<'a> {
     rangers: &'a Rangers,
     cfg: &'a ClimbConfig,
     limits: LegLimits,
+    joints: JointLimits,
     clamped: Ring,
     clamped_centre: Vector3<f64>,
     radius: [Option<f64>; 2],
@@ -72,12 +75,13 @@ pub struct Planner<'a> {
 }
 
 impl<'a> Planner<'a> {
-    /// A planner for robot `g` (with limits), starting from a known kinematic pose (the
-    /// installation pose, also the first FK guess). Fails only if the constraint
-    /// formulation is asked for and cannot model the geometry.
+    /// A planner for robot `g` (with its stroke and joint ranges), starting from a known
+    /// kinematic pose (the installation pose, also the first FK guess). Fails only if the
+    /// constraint formulation is asked for and cannot model the geometry.
     pub fn new(
         g: &'a Geometry,
         limits: LegLimits,
+        joints: JointLimits,
         rangers: &'a Rangers,
         cfg: &'a ClimbConfig,
         start: Isometry3<f64>,
@@ -91,6 +95,7 @@ impl<'a> Planner<'a> {
             rangers,
             cfg,
             limits,
+            joints,
             clamped: Ring::One,
             clamped_centre: Vector3::zeros(),
             radius: [None, None],
@@ -197,6 +202,9 @@ impl<'a> Planner<'a> {
         let lengths = leg_lengths(self.g, &kinematic);
         if !lengths.iter().all(|&l| self.limits.contains(l)) {
             return Plan::Refuse(Refusal::Stroke);
+        }
+        if !self.joints.admit(&joint_angles(self.g, &kinematic)) {
+            return Plan::Refuse(Refusal::JointLimit);
         }
         let condition = conditioning(self.g, &kinematic).condition_number;
         if condition.is_nan() || condition > self.cfg.max_condition {

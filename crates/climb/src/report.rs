@@ -18,6 +18,8 @@ pub enum StopReason {
     Collision,
     /// No step fitted within the actuator stroke in a whole semicycle.
     StrokeLimit,
+    /// No step kept the joints within their angular range in a whole semicycle.
+    JointLimit,
     /// Every step planned in a semicycle was near-singular.
     Singular,
     /// The forward kinematics failed repeatedly.
@@ -37,6 +39,7 @@ impl StopReason {
             StopReason::CyclesDone => "cycles_done",
             StopReason::Collision => "collision",
             StopReason::StrokeLimit => "stroke_limit",
+            StopReason::JointLimit => "joint_limit",
             StopReason::Singular => "singular",
             StopReason::FkFailure => "fk_failure",
             StopReason::LostStructure => "lost_structure",
@@ -105,6 +108,13 @@ pub struct Summary {
     pub descended_length_m: f64,
     /// Smallest bend radius of the structure, m.
     pub structure_min_bend_radius_m: f64,
+    /// Largest angle of a leg from ring 1's normal at its universal joint along the whole
+    /// motion, degrees.
+    pub max_universal_joint_angle_deg: f64,
+    /// Largest angle of a leg from ring 2's normal at its spherical joint, degrees.
+    pub max_spherical_joint_angle_deg: f64,
+    /// Moves along which a joint left its angular range.
+    pub joint_limit_violations: usize,
 }
 
 /// One command vector for the multiaxis control card.

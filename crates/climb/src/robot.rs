@@ -2,7 +2,7 @@
 //! inner opening, the ultrasonic rangers, the encoders and the actuator drive.
 
 use crate::error::{in_range, non_negative, positive, ClimbError};
-use stewart_kinematics::{builtin_cpr, Geometry, LegLimits};
+use stewart_kinematics::{builtin_cpr, Geometry, JointAngles, LegLimits};
 
 /// The body of a ring around the structure: an annulus whose inner opening must clear the
 /// surface.
@@ -12,6 +12,25 @@ pub struct RingBody {
     pub inner_radius: f64,
     /// Axial thickness of the ring at the opening, m (centred on the ring's plane).
     pub thickness: f64,
+}
+
+/// The angular range of the joints, each mounted square to its ring: the largest angle a
+/// leg may lean from the ring's normal at its universal joint (ring 1) and at its spherical
+/// joint (ring 2), degrees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointLimits {
+    /// Universal joints `a_i`, degrees.
+    pub universal_deg: f64,
+    /// Spherical joints `b_i`, degrees.
+    pub spherical_deg: f64,
+}
+
+impl JointLimits {
+    /// Whether every joint of a pose is within its range.
+    pub fn admit(&self, a: &JointAngles) -> bool {
+        a.max_universal() <= self.universal_deg.to_radians()
+            && a.max_spherical() <= self.spherical_deg.to_radians()
+    }
 }
 
 /// Three ultrasonic rangers on a ring, in the ring's plane, looking at the ring's centre.
@@ -69,6 +88,8 @@ pub struct Robot {
     pub ring: RingBody,
     /// Actuator body radius, for the leg-to-surface clearance, m.
     pub leg_radius: f64,
+    /// Angular range of the universal and spherical joints.
+    pub joints: JointLimits,
     /// The rangers (both rings alike).
     pub rangers: Rangers,
     /// The encoders.
@@ -99,6 +120,13 @@ impl Robot {
                 thickness: 0.06,
             },
             leg_radius: 0.025,
+            // Wide-angle joints (±40°): the envelope's climbs lean the legs by up to 36.2°
+            // (1,000 random palms; 35.2° on the default palm, 23.5° at home); see
+            // docs/climb.md.
+            joints: JointLimits {
+                universal_deg: 40.0,
+                spherical_deg: 40.0,
+            },
             rangers: Rangers {
                 // Recessed 3 cm into the ring so that the thickest trunk stays outside the
                 // blind zone (0.36 − 0.287 = 73 mm > 30 mm) and the thinnest inside the
@@ -142,6 +170,18 @@ impl Robot {
         positive("robot.ring.inner_radius", self.ring.inner_radius)?;
         positive("robot.ring.thickness", self.ring.thickness)?;
         non_negative("robot.leg_radius", self.leg_radius)?;
+        in_range(
+            "joint_limits.universal_deg",
+            self.joints.universal_deg,
+            1.0,
+            90.0,
+        )?;
+        in_range(
+            "joint_limits.spherical_deg",
+            self.joints.spherical_deg,
+            1.0,
+            90.0,
+        )?;
         let r = &self.rangers;
         positive("sensors.mount_radius", r.mount_radius)?;
         if r.mount_radius < self.ring.inner_radius {

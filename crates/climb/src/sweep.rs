@@ -43,6 +43,12 @@ pub struct SweepReport {
     pub worst_condition_number: f64,
     /// Slowest mean speed, m/min.
     pub slowest_speed_m_per_min: f64,
+    /// Largest universal-joint angle over all runs, degrees.
+    pub worst_universal_joint_angle_deg: f64,
+    /// Largest spherical-joint angle over all runs, degrees.
+    pub worst_spherical_joint_angle_deg: f64,
+    /// Joint-range violations over all runs.
+    pub joint_limit_violations: usize,
 }
 
 /// Climbs one random palm per seed in `seeds` (shape from `ranges`, noise from the same
@@ -114,6 +120,9 @@ fn report(runs: Vec<SweepRun>) -> SweepReport {
         worst_rms_centering_error_m: fold(&|s| s.rms_centering_error_m, 0.0, f64::max),
         worst_condition_number: fold(&|s| s.max_condition_number, 0.0, f64::max),
         slowest_speed_m_per_min: fold(&|s| s.mean_speed_m_per_min, f64::INFINITY, f64::min),
+        worst_universal_joint_angle_deg: fold(&|s| s.max_universal_joint_angle_deg, 0.0, f64::max),
+        worst_spherical_joint_angle_deg: fold(&|s| s.max_spherical_joint_angle_deg, 0.0, f64::max),
+        joint_limit_violations: ok.iter().map(|s| s.joint_limit_violations).sum(),
         runs,
     }
 }

@@ -260,3 +260,63 @@ fn turns_at_the_top_and_descends_to_the_bottom() {
         last.ring1_s
     );
 }
+
+/// On a straight pipe without noise the rings stay coaxial and parallel, so every leg leans
+/// by the same angle at both joints, `atan(chord / height)`, largest where the legs are
+/// shortest; with ±25° joints the retraction stops at the joint range instead of at the
+/// stroke, and the robot still reaches the top.
+#[test]
+fn joint_angles_follow_the_closed_form_and_their_range_limits_the_gait() {
+    let pipe = Structure::straight(4.0, 0.2).unwrap();
+    let robot = noiseless();
+    let cfg = ClimbConfig::default();
+    let wide = climb(&pipe, &robot, &cfg).unwrap();
+    // Joints 30° of arc apart on rings of radius 0.5 m.
+    let chord = 2.0 * 0.5 * 15f64.to_radians().sin();
+    let shortest = wide
+        .commands
+        .iter()
+        .flat_map(|c| c.lengths)
+        .fold(f64::INFINITY, f64::min);
+    let expected = chord
+        .atan2((shortest * shortest - chord * chord).sqrt())
+        .to_degrees();
+    let s = wide.summary;
+    assert!(
+        (s.max_universal_joint_angle_deg - expected).abs() < 1e-9,
+        "{s:?}"
+    );
+    assert!((s.max_spherical_joint_angle_deg - expected).abs() < 1e-9);
+    assert!(
+        expected > 25.0,
+        "the default gait leans the legs by {expected:.2}°"
+    );
+    assert_eq!(s.joint_limit_violations, 0);
+
+    let mut narrow = robot.clone();
+    narrow.joints.universal_deg = 25.0;
+    narrow.joints.spherical_deg = 25.0;
+    let n = climb(&pipe, &narrow, &cfg).unwrap().summary;
+    assert!(n.reached_top, "{:?}", n.stop_reason);
+    assert_eq!((n.joint_limit_violations, n.stroke_violations), (0, 0));
+    assert!(n.max_universal_joint_angle_deg <= 25.0 && n.max_spherical_joint_angle_deg <= 25.0);
+    // The range binds: shorter retractions, more semicycles for the same climb.
+    assert!(
+        n.semicycles > s.semicycles,
+        "{} vs {}",
+        n.semicycles,
+        s.semicycles
+    );
+}
+
+#[test]
+fn joints_that_cannot_reach_the_installation_pose_are_refused() {
+    let pipe = Structure::straight(2.0, 0.2).unwrap();
+    let mut robot = noiseless();
+    robot.joints.spherical_deg = 15.0;
+    let e = climb(&pipe, &robot, &ClimbConfig::default()).unwrap_err();
+    assert!(e.to_string().contains("spherical joints"), "{e}");
+    robot.joints.spherical_deg = 0.0;
+    let e = climb(&pipe, &robot, &ClimbConfig::default()).unwrap_err();
+    assert!(e.to_string().contains("joint_limits.spherical_deg"), "{e}");
+}

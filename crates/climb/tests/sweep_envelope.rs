@@ -27,7 +27,14 @@ fn thousand_random_palms_of_the_envelope() {
         "success {} failures {failures:?}",
         r.success_rate
     );
+    eprintln!(
+        "worst joint angles: universal {:.2} deg, spherical {:.2} deg; worst clearance {:.4} m",
+        r.worst_universal_joint_angle_deg,
+        r.worst_spherical_joint_angle_deg,
+        r.worst_min_clearance_m
+    );
     assert_eq!(r.stroke_violations, 0);
+    assert_eq!(r.joint_limit_violations, 0);
     assert_eq!(r.collisions, 0);
     assert_eq!(r.fk_failures, 0);
     assert!(r.worst_min_clearance_m > 0.0);

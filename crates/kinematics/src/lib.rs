@@ -9,7 +9,8 @@
 //! ```
 //!
 //! * [`Geometry`]: the joint layout and actuator limits, validated on construction.
-//! * [`leg_vectors`], [`leg_lengths`]: inverse kinematics.
+//! * [`leg_vectors`], [`leg_lengths`]: inverse kinematics; [`joint_angles`]: how far the
+//!   legs lean from the rings at the joints.
 //! * [`jacobian`], [`conditioning`]: the 6×6 leg Jacobian and singularity measures.
 //! * [`fk::newton`]: fast forward kinematics by Newton–Raphson on SO(3).
 //! * [`fk::constraints`]: the seed's formulation, Newton–Raphson on 49 constraint
@@ -38,7 +39,7 @@ pub mod sample;
 
 pub use builtin::builtin_cpr;
 pub use geometry::{Geometry, GeometryError, HexRings, LegLimits};
-pub use ik::{leg_lengths, leg_vectors, within_limits};
+pub use ik::{joint_angles, leg_lengths, leg_vectors, within_limits, JointAngles};
 pub use jacobian::{
     condition_number, conditioning, is_near_singular, jacobian, Conditioning,
     DEFAULT_SINGULAR_CONDITION,

@@ -7,8 +7,9 @@ use stewart_kinematics::pose::{
     to_xyz_rpy_deg,
 };
 use stewart_kinematics::{
-    builtin_cpr, conditioning, fk, is_near_singular, jacobian, leg_lengths, within_limits,
-    Geometry, GeometryError, HexRings, LegLimits, DEFAULT_SINGULAR_CONDITION,
+    builtin_cpr, conditioning, fk, is_near_singular, jacobian, joint_angles, leg_lengths,
+    leg_vectors, within_limits, Geometry, GeometryError, HexRings, LegLimits,
+    DEFAULT_SINGULAR_CONDITION,
 };
 
 fn symmetric() -> Geometry {
@@ -72,6 +73,41 @@ fn ik_pure_yaw_closed_form() {
     // Leg 2 (index 1): a at +10°, b at +35°: gap 25° + ψ. Leg 1 (index 0): gap −25° + ψ.
     assert!((l[1] - gap(25f64.to_radians() + psi)).abs() < 1e-14);
     assert!((l[0] - gap(-25f64.to_radians() + psi)).abs() < 1e-14);
+}
+
+/// Joint angles against three closed forms: parallel rings see the same angle at both ends
+/// of every leg; turning ring 2 upside down makes the spherical angle the supplement of the
+/// universal one; and the universal angle of leg 1 of the symmetric platform by hand.
+#[test]
+fn joint_angles_match_closed_forms() {
+    let g = symmetric();
+    let shifted = Isometry3::translation(0.03, -0.05, 0.6);
+    let a = joint_angles(&g, &shifted);
+    for i in 0..6 {
+        assert!((a.universal[i] - a.spherical[i]).abs() < 1e-14);
+    }
+    let flipped = Isometry3::from_parts(
+        Translation3::new(0.01, 0.02, 0.6),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
+    );
+    let f = joint_angles(&g, &flipped);
+    for i in 0..6 {
+        assert!((f.universal[i] + f.spherical[i] - std::f64::consts::PI).abs() < 1e-14);
+    }
+    // Leg 1 at the shifted pose: r = t + b − a, angle from z = atan(|r_xy| / r_z).
+    let (pa, pb) = (-10f64.to_radians(), -35f64.to_radians());
+    let r = Vector3::new(
+        0.03 + 0.3 * pb.cos() - 0.5 * pa.cos(),
+        -0.05 + 0.3 * pb.sin() - 0.5 * pa.sin(),
+        0.6,
+    );
+    assert!((leg_vectors(&g, &shifted)[0] - r).norm() < 1e-15);
+    let by_hand = (r.x.hypot(r.y) / r.z).atan();
+    assert!((a.universal[0] - by_hand).abs() < 1e-15);
+    assert_eq!(
+        a.max_universal(),
+        a.universal.iter().cloned().fold(0.0, f64::max)
+    );
 }
 
 #[test]

@@ -143,6 +143,7 @@ impl Sim<'_> {
             if steps == 0 {
                 let reason = match refusal {
                     Some(Refusal::Singular) => StopReason::Singular,
+                    Some(Refusal::JointLimit) => StopReason::JointLimit,
                     _ => StopReason::StrokeLimit,
                 };
                 self.log(format!(

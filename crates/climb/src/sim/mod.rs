@@ -63,6 +63,7 @@ pub fn climb_with_progress(
     let mut planner = Planner::new(
         &robot.geometry,
         sim.limits,
+        robot.joints,
         &robot.rangers,
         cfg,
         sim.kinematic,

@@ -20,6 +20,9 @@ pub(super) struct Tally {
     pub(super) max_condition: f64,
     pub(super) max_s: [f64; 2],
     pub(super) stroke_violations: usize,
+    pub(super) max_universal: f64,
+    pub(super) max_spherical: f64,
+    pub(super) joint_limit_violations: usize,
     pub(super) singular: usize,
     pub(super) lost_echoes: usize,
     pub(super) fallbacks: usize,
@@ -118,6 +121,9 @@ impl Sim<'_> {
                 0.0
             },
             structure_min_bend_radius_m: self.s.min_bend_radius(),
+            max_universal_joint_angle_deg: t.max_universal.to_degrees(),
+            max_spherical_joint_angle_deg: t.max_spherical.to_degrees(),
+            joint_limit_violations: t.joint_limit_violations,
         };
         ClimbRun {
             summary,

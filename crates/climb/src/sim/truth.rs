@@ -15,7 +15,7 @@ use nalgebra::Isometry3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
-use stewart_kinematics::{fk, leg_lengths, LegLimits};
+use stewart_kinematics::{fk, joint_angles, leg_lengths, LegLimits};
 
 pub(super) struct Sim<'a> {
     pub(super) s: &'a Structure,
@@ -69,6 +69,16 @@ impl<'a> Sim<'a> {
                 limits.min, limits.max
             )));
         }
+        let angles = joint_angles(g, &kinematic);
+        if !robot.joints.admit(&angles) {
+            return Err(ClimbError::Installation(format!(
+                "the legs lean {:.1}° at the universal joints and {:.1}° at the spherical joints, beyond their ranges ({}°, {}°)",
+                angles.max_universal().to_degrees(),
+                angles.max_spherical().to_degrees(),
+                robot.joints.universal_deg,
+                robot.joints.spherical_deg
+            )));
+        }
         let mut sim = Sim {
             s,
             robot,
@@ -85,6 +95,8 @@ impl<'a> Sim<'a> {
             start_s: [0.0, s.arc_length(u2)],
             tally: Tally {
                 max_s: [0.0, s.arc_length(u2)],
+                max_universal: angles.max_universal(),
+                max_spherical: angles.max_spherical(),
                 min_clearance: f64::INFINITY,
                 min_leg_clearance: f64::INFINITY,
                 ..Tally::default()
@@ -197,6 +209,7 @@ impl<'a> Sim<'a> {
         let from = self.commanded;
         let mut ok = true;
         let mut step_clearance = f64::INFINITY;
+        let mut beyond_joint_range = false;
         for j in 1..=n {
             let f = j as f64 / n as f64;
             let mut lengths: [f64; 6] =
@@ -213,6 +226,10 @@ impl<'a> Sim<'a> {
                 self.actual = lengths;
             }
             self.kinematic = true_pose(&self.robot.geometry, &lengths, &self.kinematic);
+            let angles = joint_angles(&self.robot.geometry, &self.kinematic);
+            self.tally.max_universal = self.tally.max_universal.max(angles.max_universal());
+            self.tally.max_spherical = self.tally.max_spherical.max(angles.max_spherical());
+            beyond_joint_range |= !self.robot.joints.admit(&angles);
             let (w1, w2) = world_poses(clamped, &self.world[ci], &self.kinematic);
             self.world = [w1, w2];
             let c = self.ring_clearance(moving);
@@ -230,6 +247,9 @@ impl<'a> Sim<'a> {
                 ok = false;
                 break;
             }
+        }
+        if beyond_joint_range {
+            self.tally.joint_limit_violations += 1;
         }
         self.commanded = *target;
         self.time += mv.duration();
