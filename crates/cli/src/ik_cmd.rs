@@ -5,7 +5,7 @@ use crate::geometry_file::{load_geometry, parse_numbers};
 use crate::output::json_string;
 use serde::Serialize;
 use std::path::PathBuf;
-use stewart_kinematics::{conditioning, leg_lengths, pose, within_limits};
+use stewart_kinematics::{conditioning, joint_angles, leg_lengths, pose, within_limits};
 
 /// Arguments of `stewart ik`.
 #[derive(clap::Args)]
@@ -26,6 +26,10 @@ struct IkOutput {
     lengths: [f64; 6],
     within_limits: bool,
     condition_number: f64,
+    /// How far each leg leans from ring 1's normal at its universal joint, degrees.
+    universal_joint_angles_deg: [f64; 6],
+    /// How far each leg leans from ring 2's normal at its spherical joint, degrees.
+    spherical_joint_angles_deg: [f64; 6],
 }
 
 /// Runs `stewart ik`.
@@ -41,16 +45,24 @@ pub fn run(args: &IkArgs) -> CliResult {
             i + 1
         )));
     }
+    let angles = joint_angles(&g, &p);
     let out = IkOutput {
         lengths,
         within_limits: within_limits(&g, &lengths),
         condition_number: conditioning(&g, &p).condition_number,
+        universal_joint_angles_deg: angles.universal.map(f64::to_degrees),
+        spherical_joint_angles_deg: angles.spherical.map(f64::to_degrees),
     };
     if args.json {
         print!("{}", json_string(&out)?);
     } else {
         for (i, l) in lengths.iter().enumerate() {
-            println!("l{} = {l:.9} m", i + 1);
+            println!(
+                "l{} = {l:.9} m   joint angles {:6.2} deg (universal), {:6.2} deg (spherical)",
+                i + 1,
+                out.universal_joint_angles_deg[i],
+                out.spherical_joint_angles_deg[i]
+            );
         }
         match g.limits() {
             Some(lim) => println!(

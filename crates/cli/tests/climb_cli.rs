@@ -151,6 +151,42 @@ fn bad_structure_values_name_file_field_and_value() {
     structure_error(&t, 2, "at least 2 points");
 }
 
+/// `[joint_limits]` narrows the joints' range: the summary reports the largest angles met,
+/// which stay within it, and a range that is no range is refused with its key.
+#[test]
+fn joint_limits_from_the_scenario_bound_the_joint_angles() {
+    let base = "[structure]\nkind = \"straight\"\nlength = 3.0\nradius = 0.2\n[joint_limits]\n";
+    let s = toml_file(&format!(
+        "{base}universal_deg = 26.0\nspherical_deg = 27.0\n"
+    ));
+    let v = json_stdout(
+        stewart()
+            .args(["climb", "--json", "--scenario"])
+            .arg(s.path()),
+    );
+    assert_eq!(v["reached_top"], true);
+    assert_eq!(v["joint_limit_violations"], 0);
+    let (u, sph) = (
+        v["max_universal_joint_angle_deg"].as_f64().unwrap(),
+        v["max_spherical_joint_angle_deg"].as_f64().unwrap(),
+    );
+    // At home the legs already lean 23.5° at both ends.
+    assert!(
+        (23.0..=26.0).contains(&u) && (23.0..=27.0).contains(&sph),
+        "{u} {sph}"
+    );
+    let bad = toml_file(&format!("{base}universal_deg = 95.0\n"));
+    let name = bad.path().display().to_string();
+    stewart()
+        .args(["climb", "--scenario"])
+        .arg(bad.path())
+        .assert()
+        .code(2)
+        .stderr(predicate::eq(format!(
+            "error: {name}: joint_limits.universal_deg = 95 must be in [1, 90]\n"
+        )));
+}
+
 #[test]
 fn bad_scenario_files_are_one_line_input_errors() {
     let s = toml_file("[structure]\nkind = \"straight\"\nlength = 5.0\nradius = 0.2\n[sensors]\nnoise_sigma = -3.0\n");

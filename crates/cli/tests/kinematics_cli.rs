@@ -28,11 +28,19 @@ fn ik_of_a_level_pose_matches_the_closed_form() {
         "0,0,0.6,0,0,0",
         "--json",
     ]));
-    let expected = (0.25f64 + 0.09 - 0.3 * 25f64.to_radians().cos() + 0.36).sqrt();
+    let horizontal = (0.25f64 + 0.09 - 0.3 * 25f64.to_radians().cos()).sqrt();
+    let expected = (horizontal * horizontal + 0.36).sqrt();
     for l in v["lengths"].as_array().unwrap() {
         assert!((l.as_f64().unwrap() - expected).abs() < 1e-14);
     }
     assert_eq!(v["within_limits"], true);
+    // Level rings: every leg leans by atan(horizontal / height) at both joints.
+    let lean = (horizontal / 0.6).atan().to_degrees();
+    for key in ["universal_joint_angles_deg", "spherical_joint_angles_deg"] {
+        for a in v[key].as_array().unwrap() {
+            assert!((a.as_f64().unwrap() - lean).abs() < 1e-12, "{key}");
+        }
+    }
 }
 
 #[test]

@@ -204,6 +204,11 @@ fn print_summary(name: &str, s: &stewart_climb::Summary) {
     );
     let _ = writeln!(
         out,
+        "  legs lean up to {:.1} deg at the universal joints, {:.1} deg at the spherical joints; joint-range violations {}",
+        s.max_universal_joint_angle_deg, s.max_spherical_joint_angle_deg, s.joint_limit_violations
+    );
+    let _ = writeln!(
+        out,
         "  lost echoes {}, corrections with fewer than three echoes {}",
         s.lost_echoes, s.correction_fallbacks
     );

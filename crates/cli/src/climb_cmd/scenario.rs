@@ -2,7 +2,8 @@
 //!
 //! A scenario has a `[structure]` table (the same keys as a `--structure` file), an
 //! optional `[robot]` geometry (the contract's keys; the built-in climbing robot when left
-//! out) and optional `[ring]`, `[sensors]`, `[encoders]`, `[drive]` and `[climb]` tables
+//! out) and optional `[ring]`, `[joint_limits]`, `[sensors]`, `[encoders]`, `[drive]` and
+//! `[climb]` tables
 //! whose keys override the built-in robot's and the default climb's values one by one.
 
 use crate::builtin_scenarios;
@@ -25,6 +26,7 @@ struct ScenarioFile {
     structure: StructureSpec,
     robot: Option<GeometrySpec>,
     ring: Option<RingSpec>,
+    joint_limits: Option<JointLimitsSpec>,
     sensors: Option<SensorsSpec>,
     encoders: Option<EncodersSpec>,
     drive: Option<DriveSpec>,
@@ -117,6 +119,13 @@ struct RingSpec {
     inner_radius: Option<f64>,
     thickness: Option<f64>,
     leg_radius: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JointLimitsSpec {
+    universal_deg: Option<f64>,
+    spherical_deg: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -254,6 +263,10 @@ fn apply_robot(robot: &mut Robot, f: &ScenarioFile) {
         set(&mut robot.ring.inner_radius, r.inner_radius);
         set(&mut robot.ring.thickness, r.thickness);
         set(&mut robot.leg_radius, r.leg_radius);
+    }
+    if let Some(j) = &f.joint_limits {
+        set(&mut robot.joints.universal_deg, j.universal_deg);
+        set(&mut robot.joints.spherical_deg, j.spherical_deg);
     }
     if let Some(s) = &f.sensors {
         let r = &mut robot.rangers;

@@ -84,17 +84,22 @@ pub fn run(a: &SweepArgs) -> CliResult {
         );
         let _ = writeln!(
             out,
-            "  collisions {}, stroke violations {}, FK failures {}",
-            report.collisions, report.stroke_violations, report.fk_failures
+            "  collisions {}, stroke violations {}, joint-range violations {}, FK failures {}",
+            report.collisions,
+            report.stroke_violations,
+            report.joint_limit_violations,
+            report.fk_failures
         );
         let _ = writeln!(
             out,
-            "  worst: clearance {:.1} mm, centring error {:.2} mm (RMS {:.2} mm), condition number {:.2}, speed {:.3} m/min",
+            "  worst: clearance {:.1} mm, centring error {:.2} mm (RMS {:.2} mm), condition number {:.2}, speed {:.3} m/min, joint angles {:.1} / {:.1} deg",
             report.worst_min_clearance_m * 1e3,
             report.worst_max_centering_error_m * 1e3,
             report.worst_rms_centering_error_m * 1e3,
             report.worst_condition_number,
-            report.slowest_speed_m_per_min
+            report.slowest_speed_m_per_min,
+            report.worst_universal_joint_angle_deg,
+            report.worst_spherical_joint_angle_deg
         );
         for r in &report.runs {
             let _ = match &r.outcome {
@@ -131,6 +136,9 @@ fn report_json(r: &SweepReport, scenario: &str) -> serde_json::Value {
         "worst_rms_centering_error_m": r.worst_rms_centering_error_m,
         "worst_condition_number": r.worst_condition_number,
         "slowest_speed_m_per_min": r.slowest_speed_m_per_min,
+        "joint_limit_violations": r.joint_limit_violations,
+        "worst_universal_joint_angle_deg": r.worst_universal_joint_angle_deg,
+        "worst_spherical_joint_angle_deg": r.worst_spherical_joint_angle_deg,
         "failures": failures,
     })
 }
@@ -139,7 +147,7 @@ fn csv(r: &SweepReport) -> String {
     let mut s = String::from(
         "seed,height_m,diameter_m,lean_deg,sweep_amplitude_m,sweep_wavelength_m,min_bend_radius_m,narrowings,narrowing_depth,roughness_rms_m,",
     );
-    s.push_str("reached_top,stop_reason,climbed_length_m,duration_s,max_centering_error_m,rms_centering_error_m,min_clearance_m,stroke_violations,fk_failures\n");
+    s.push_str("reached_top,stop_reason,climbed_length_m,duration_s,max_centering_error_m,rms_centering_error_m,min_clearance_m,stroke_violations,fk_failures,max_universal_joint_angle_deg,max_spherical_joint_angle_deg,joint_limit_violations\n");
     for run in &r.runs {
         let p = &run.palm;
         let _ = write!(
@@ -160,7 +168,7 @@ fn csv(r: &SweepReport) -> String {
             Ok(x) => {
                 let _ = writeln!(
                     s,
-                    "{},{},{:.4},{:.1},{:.6},{:.6},{:.6},{},{}",
+                    "{},{},{:.4},{:.1},{:.6},{:.6},{:.6},{},{},{:.3},{:.3},{}",
                     x.reached_top,
                     x.stop_reason.as_str(),
                     x.climbed_length_m,
@@ -169,11 +177,14 @@ fn csv(r: &SweepReport) -> String {
                     x.rms_centering_error_m,
                     x.min_clearance_m,
                     x.stroke_violations,
-                    x.fk_failures
+                    x.fk_failures,
+                    x.max_universal_joint_angle_deg,
+                    x.max_spherical_joint_angle_deg,
+                    x.joint_limit_violations
                 );
             }
             Err(e) => {
-                let _ = writeln!(s, "false,error: {},,,,,,,", e.replace(',', ";"));
+                let _ = writeln!(s, "false,error: {},,,,,,,,,,", e.replace(',', ";"));
             }
         }
     }

@@ -123,6 +123,9 @@ pub fn summary_json(s: &Summary) -> Value {
         "turned_deg": s.turned_deg,
         "descended_length_m": s.descended_length_m,
         "structure_min_bend_radius_m": s.structure_min_bend_radius_m,
+        "max_universal_joint_angle_deg": s.max_universal_joint_angle_deg,
+        "max_spherical_joint_angle_deg": s.max_spherical_joint_angle_deg,
+        "joint_limit_violations": s.joint_limit_violations,
     })
 }
 
