@@ -71,7 +71,7 @@ pub struct Summary {
     pub semicycles: usize,
     /// Duration from the actuator limits and clamp times, s.
     pub duration_s: f64,
-    /// `climbed_length_m` per minute of `duration_s`.
+    /// `climbed_length_m` per minute of the climb up (a turn or descent after it excluded).
     pub mean_speed_m_per_min: f64,
     /// Largest distance of a ring's centre from the true axis after a step, m.
     pub max_centering_error_m: f64,

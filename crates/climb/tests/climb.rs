@@ -320,3 +320,39 @@ fn joints_that_cannot_reach_the_installation_pose_are_refused() {
     let e = climb(&pipe, &robot, &ClimbConfig::default()).unwrap_err();
     assert!(e.to_string().contains("joint_limits.spherical_deg"), "{e}");
 }
+
+#[test]
+fn a_recording_too_large_for_memory_is_refused_up_front() {
+    let pipe = Structure::straight(2000.0, 0.2).unwrap();
+    let mut robot = noiseless();
+    robot.drive.control_rate_hz = 5000.0;
+    let e = climb(&pipe, &robot, &ClimbConfig::default()).unwrap_err();
+    assert!(
+        e.to_string().starts_with("drive.control_rate_hz = 5000"),
+        "{e}"
+    );
+}
+
+/// The mean speed is that of the climb up: turning and descending afterwards take time
+/// but do not slow it down.
+#[test]
+fn mean_speed_excludes_the_turn_and_the_descent() {
+    let pipe = Structure::straight(3.0, 0.2).unwrap();
+    let up = climb(&pipe, &noiseless(), &ClimbConfig::default())
+        .unwrap()
+        .summary;
+    let cfg = ClimbConfig {
+        turn_deg: -30.0,
+        descend: true,
+        ..ClimbConfig::default()
+    };
+    let round = climb(&pipe, &noiseless(), &cfg).unwrap().summary;
+    assert_eq!(round.stop_reason, StopReason::ReachedBottom);
+    assert!(round.duration_s > 1.5 * up.duration_s);
+    assert!((round.mean_speed_m_per_min - up.mean_speed_m_per_min).abs() < 1e-12);
+    assert!(
+        (round.turned_deg + 30.0).abs() < 1e-9,
+        "{}",
+        round.turned_deg
+    );
+}

@@ -1,7 +1,7 @@
 //! The mission loop: semicycles of the planner's steps, clamp swaps, climbing, turning and
 //! descending, and the stopping rules.
 
-use super::truth::{index, Sim};
+use super::truth::{index, Move, Sim};
 use super::{Phase, BLIND_STEPS, FK_FAILURES_IN_A_ROW, MAX_STEPS_PER_SEMICYCLE};
 use crate::correction::CorrectionMethod;
 use crate::planner::{Plan, Planner, Refusal};
@@ -47,12 +47,19 @@ impl Sim<'_> {
             }
             let encoders = self.read_encoders();
             let mut estimate = match planner.estimate(&encoders) {
-                Ok(p) => p,
+                Ok(p) => {
+                    fk_in_a_row = 0;
+                    p
+                }
                 Err(p) => {
+                    fk_in_a_row += 1;
                     self.log("forward kinematics failed on the encoder lengths; keeping the last planned pose".into());
                     p
                 }
             };
+            if fk_in_a_row >= FK_FAILURES_IN_A_ROW {
+                return StopReason::FkFailure;
+            }
             let mut steps = 0;
             let mut refusal = None;
             let mut finished_phase = false;
@@ -94,7 +101,17 @@ impl Sim<'_> {
                 } else {
                     blind = 0;
                 }
-                let (ok, step_clearance) = self.execute(moving, &step.lengths);
+                let (ok, step_clearance) = match self.execute(moving, &step.lengths) {
+                    Move::Done(c) => (true, c),
+                    Move::Collision(c) => (false, c),
+                    Move::Unplaceable => {
+                        self.log(format!(
+                            "ring {}: the simulator's forward kinematics failed on the achieved lengths",
+                            moving.number()
+                        ));
+                        return StopReason::FkFailure;
+                    }
+                };
                 steps += 1;
                 self.tally.steps += 1;
                 self.tally.max_condition = self.tally.max_condition.max(step.condition);
@@ -187,6 +204,9 @@ impl Sim<'_> {
                 finished_phase = true;
             }
             if finished_phase {
+                if phase == Phase::Up {
+                    self.climb_time = Some(self.time);
+                }
                 match phase {
                     Phase::Up if turn_total != 0.0 => {
                         self.log(format!("top reached; turning by {:.1}°", self.cfg.turn_deg));

@@ -83,6 +83,8 @@ impl Sim<'_> {
         let highest = t.max_s[1].max(self.arc(Ring::Two));
         let reached_top = highest >= top - 1e-9;
         let max_up = highest - self.start_s[1];
+        // The climb's own duration: the turn and the descent that may follow do not count.
+        let climb_time = self.climb_time.unwrap_or(self.time);
         let cond_now = conditioning(&self.robot.geometry, &self.kinematic).condition_number;
         let summary = Summary {
             reached_top,
@@ -91,8 +93,8 @@ impl Sim<'_> {
             cycles: self.semicycles / 2,
             semicycles: self.semicycles,
             duration_s: self.time,
-            mean_speed_m_per_min: if self.time > 0.0 {
-                max_up / self.time * 60.0
+            mean_speed_m_per_min: if climb_time > 0.0 {
+                max_up / climb_time * 60.0
             } else {
                 0.0
             },
@@ -114,7 +116,13 @@ impl Sim<'_> {
             max_clamp_centering_error_m: t.clamp_centring_max,
             lost_echoes: t.lost_echoes,
             correction_fallbacks: t.fallbacks,
-            turned_deg: self.turned[0].min(self.turned[1]).to_degrees(),
+            // Both rings have turned at least this far (the one that turned less).
+            turned_deg: if self.turned[0].abs() <= self.turned[1].abs() {
+                self.turned[0]
+            } else {
+                self.turned[1]
+            }
+            .to_degrees(),
             descended_length_m: if self.cfg.descend {
                 (t.max_s[0] - self.arc(Ring::One)).max(0.0)
             } else {

@@ -31,6 +31,8 @@ pub(super) struct Sim<'a> {
     pub(super) commanded: [f64; 6],
     pub(super) clamped: [bool; 2],
     pub(super) time: f64,
+    /// When the climb up ended (before any turn or descent), s.
+    pub(super) climb_time: Option<f64>,
     pub(super) start_s: [f64; 2],
     // Output.
     pub(super) tally: Tally,
@@ -40,6 +42,18 @@ pub(super) struct Sim<'a> {
     pub(super) commands: Vec<CommandRow>,
     pub(super) poses: Vec<PoseRow>,
     pub(super) events: Vec<Event>,
+}
+
+/// How a move of the actuators ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Move {
+    /// Done; the smallest ring clearance along it, m.
+    Done(f64),
+    /// A ring or a leg touched the surface; the smallest ring clearance, m.
+    Collision(f64),
+    /// The truth's forward kinematics failed on the achieved lengths: the free ring's pose
+    /// is unknown to the simulator itself.
+    Unplaceable,
 }
 
 pub(super) fn index(r: Ring) -> usize {
@@ -92,6 +106,7 @@ impl<'a> Sim<'a> {
             commanded: lengths,
             clamped: [true, true],
             time: 0.0,
+            climb_time: None,
             start_s: [0.0, s.arc_length(u2)],
             tally: Tally {
                 max_s: [0.0, s.arc_length(u2)],
@@ -179,9 +194,8 @@ impl<'a> Sim<'a> {
         echoes
     }
 
-    /// Truth: executes a move of the actuators to `target` while `moving` is free. Returns
-    /// `false` on a collision, and the smallest ring clearance along the move.
-    pub(super) fn execute(&mut self, moving: Ring, target: &[f64; 6]) -> (bool, f64) {
+    /// Truth: executes a move of the actuators to `target` while `moving` is free.
+    pub(super) fn execute(&mut self, moving: Ring, target: &[f64; 6]) -> Move {
         let d = self.robot.drive;
         let mv = SyncMove::plan(
             &self.commanded,
@@ -207,7 +221,7 @@ impl<'a> Sim<'a> {
         let (ci, mi) = (index(clamped), index(moving));
         let n = ((mv.travel() / self.cfg.clearance_step).ceil() as usize).max(1);
         let from = self.commanded;
-        let mut ok = true;
+        let mut collided = false;
         let mut step_clearance = f64::INFINITY;
         let mut beyond_joint_range = false;
         for j in 1..=n {
@@ -225,7 +239,10 @@ impl<'a> Sim<'a> {
                 }
                 self.actual = lengths;
             }
-            self.kinematic = true_pose(&self.robot.geometry, &lengths, &self.kinematic);
+            let Some(pose) = true_pose(&self.robot.geometry, &lengths, &self.kinematic) else {
+                return Move::Unplaceable;
+            };
+            self.kinematic = pose;
             let angles = joint_angles(&self.robot.geometry, &self.kinematic);
             self.tally.max_universal = self.tally.max_universal.max(angles.max_universal());
             self.tally.max_spherical = self.tally.max_spherical.max(angles.max_spherical());
@@ -244,7 +261,7 @@ impl<'a> Sim<'a> {
             );
             self.tally.min_leg_clearance = self.tally.min_leg_clearance.min(legs);
             if c < 0.0 || legs < 0.0 {
-                ok = false;
+                collided = true;
                 break;
             }
         }
@@ -253,7 +270,11 @@ impl<'a> Sim<'a> {
         }
         self.commanded = *target;
         self.time += mv.duration();
-        (ok, step_clearance)
+        if collided {
+            Move::Collision(step_clearance)
+        } else {
+            Move::Done(step_clearance)
+        }
     }
 
     pub(super) fn swap_clamps(&mut self, moving: Ring) {
@@ -281,17 +302,18 @@ impl<'a> Sim<'a> {
 
 /// The truth's forward kinematics: the exact pose of the achieved lengths, from the
 /// previous pose (the motion is continuous, so this is the assembly mode the robot is in).
+/// `None` when even the looser solve fails: the simulator cannot place the free ring.
 fn true_pose(
     g: &stewart_kinematics::Geometry,
     lengths: &[f64; 6],
     previous: &Isometry3<f64>,
-) -> Isometry3<f64> {
+) -> Option<Isometry3<f64>> {
     let opts = fk::NewtonOptions {
         tolerance: 1e-13,
         max_iterations: 50,
     };
     match fk::newton(g, lengths, previous, &opts) {
-        Ok(s) => s.pose,
+        Ok(s) => Some(s.pose),
         // Rounding floor just above the tolerance: accept the looser solve.
         Err(_) => fk::newton(
             g,
@@ -302,7 +324,7 @@ fn true_pose(
                 max_iterations: 100,
             },
         )
-        .map(|s| s.pose)
-        .unwrap_or(*previous),
+        .ok()
+        .map(|s| s.pose),
     }
 }
