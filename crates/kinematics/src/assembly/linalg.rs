@@ -1,4 +1,11 @@
 //! LU factorization with partial pivoting of the 7×7 complex Jacobian, on the stack.
+//!
+//! The factorization and the two triangular solves are written as one const-generic step
+//! per column, so that every loop has constant bounds and unrolls into straight-line code
+//! (the tracker factors a Jacobian and solves with it several times per step).
+
+// Index loops with constant bounds are the clearest form of the elimination.
+#![allow(clippy::needless_range_loop)]
 
 use super::study::{Jacobian, Point, UNKNOWNS};
 use num_complex::Complex64;
@@ -32,56 +39,98 @@ impl Lu {
     ///     assert!(r.norm() < 1e-14);
     /// }
     /// ```
+    #[inline]
     pub fn factor(m: &Jacobian) -> Option<Lu> {
-        let mut a = *m;
-        let mut perm = [0, 1, 2, 3, 4, 5, 6];
-        for k in 0..N {
-            let mut p = k;
-            let mut best = a[k][k].norm_sqr();
-            for (i, row) in a.iter().enumerate().skip(k + 1) {
-                let v = row[k].norm_sqr();
-                if v > best {
-                    best = v;
-                    p = i;
-                }
-            }
-            if !(best > 0.0 && best.is_finite()) {
-                return None;
-            }
-            a.swap(k, p);
-            perm.swap(k, p);
-            let inv = a[k][k].inv();
-            a[k][k] = inv;
-            let (top, rest) = a.split_at_mut(k + 1);
-            let pivot_row = &top[k];
-            for row in rest.iter_mut() {
-                let f = row[k] * inv;
-                row[k] = f;
-                for j in k + 1..N {
-                    row[j] -= f * pivot_row[j];
-                }
+        let mut lu = Lu {
+            a: *m,
+            perm: [0, 1, 2, 3, 4, 5, 6],
+        };
+        let ok = lu.eliminate::<0>()
+            && lu.eliminate::<1>()
+            && lu.eliminate::<2>()
+            && lu.eliminate::<3>()
+            && lu.eliminate::<4>()
+            && lu.eliminate::<5>()
+            && lu.eliminate::<6>();
+        ok.then_some(lu)
+    }
+
+    /// Column `K` of the elimination: pivot search, row swap, multipliers, update.
+    #[inline(always)]
+    fn eliminate<const K: usize>(&mut self) -> bool {
+        let a = &mut self.a;
+        let mut p = K;
+        let mut best = a[K][K].norm_sqr();
+        for i in K + 1..N {
+            let v = a[i][K].norm_sqr();
+            if v > best {
+                best = v;
+                p = i;
             }
         }
-        Some(Lu { a, perm })
+        if !(best > 0.0 && best.is_finite()) {
+            return false;
+        }
+        if p != K {
+            a.swap(K, p);
+            self.perm.swap(K, p);
+        }
+        let inv = a[K][K].conj() / best;
+        a[K][K] = inv;
+        let pivot = a[K];
+        for i in K + 1..N {
+            let f = a[i][K] * inv;
+            a[i][K] = f;
+            for j in K + 1..N {
+                a[i][j] -= f * pivot[j];
+            }
+        }
+        true
     }
 
     /// Solves `J x = b`.
+    #[inline]
     pub fn solve(&self, b: &Point) -> Point {
-        let mut y = [Complex64::new(0.0, 0.0); N];
-        for i in 0..N {
-            let mut s = b[self.perm[i]];
-            for (j, yj) in y.iter().enumerate().take(i) {
-                s -= self.a[i][j] * yj;
-            }
-            y[i] = s;
+        Point::from(self.solve_array(&std::array::from_fn(|i| b[i])))
+    }
+
+    /// Solves `J x = b` for plain arrays.
+    #[inline(always)]
+    pub(super) fn solve_array(&self, b: &[Complex64; N]) -> [Complex64; N] {
+        let mut y: [Complex64; N] = std::array::from_fn(|i| b[self.perm[i]]);
+        self.forward::<1>(&mut y);
+        self.forward::<2>(&mut y);
+        self.forward::<3>(&mut y);
+        self.forward::<4>(&mut y);
+        self.forward::<5>(&mut y);
+        self.forward::<6>(&mut y);
+        self.backward::<6>(&mut y);
+        self.backward::<5>(&mut y);
+        self.backward::<4>(&mut y);
+        self.backward::<3>(&mut y);
+        self.backward::<2>(&mut y);
+        self.backward::<1>(&mut y);
+        self.backward::<0>(&mut y);
+        y
+    }
+
+    /// Row `I` of `L y = P b`.
+    #[inline(always)]
+    fn forward<const I: usize>(&self, y: &mut [Complex64; N]) {
+        let mut s = y[I];
+        for j in 0..I {
+            s -= self.a[I][j] * y[j];
         }
-        for i in (0..N).rev() {
-            let mut s = y[i];
-            for (aij, yj) in self.a[i].iter().zip(y.iter()).skip(i + 1) {
-                s -= aij * yj;
-            }
-            y[i] = s * self.a[i][i];
+        y[I] = s;
+    }
+
+    /// Row `I` of `U x = y`.
+    #[inline(always)]
+    fn backward<const I: usize>(&self, y: &mut [Complex64; N]) {
+        let mut s = y[I];
+        for j in I + 1..N {
+            s -= self.a[I][j] * y[j];
         }
-        Point::from(y)
+        y[I] = s * self.a[I][I];
     }
 }

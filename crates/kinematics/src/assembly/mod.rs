@@ -78,6 +78,7 @@
 //! parameters around random loops (monodromy), tracking every known solution with this
 //! module's tracker, until 40 distinct solutions are known.
 
+mod chart;
 mod classify;
 mod error;
 mod gamma;

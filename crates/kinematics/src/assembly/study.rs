@@ -21,6 +21,7 @@
 //! All products `·` are the bilinear (not Hermitian) sums `Σ x_k y_k`, so the equations
 //! stay polynomial over the complex numbers.
 
+use super::chart::{to_array, Chart};
 use nalgebra::{SVector, Vector3};
 use num_complex::Complex64;
 
@@ -213,27 +214,7 @@ pub(super) fn apply_k(d: &[Complex64; 3], s: &[Complex64; 3], q: &Quat) -> Quat 
 
 /// Residual of the Study quadric and the six leg equations at `x`.
 pub fn residual(p: &Params, patch: &Patch, x: &Point) -> Point {
-    let (e, g) = patch.expand(x);
-    let ee = dot(&e, &e);
-    let mut f = Point::zeros();
-    f[0] = dot(&e, &g);
-    for i in 0..6 {
-        let u = leg_u(p, i, &e, &g);
-        f[1 + i] = dot(&u, &u) - p.lambda[i] * ee;
-    }
-    f
-}
-
-/// `u_i = 2g + K_i e`.
-#[inline]
-pub(super) fn leg_u(p: &Params, i: usize, e: &Quat, g: &Quat) -> Quat {
-    let ke = apply_k(&p.d[i], &p.s[i], e);
-    [
-        g[0] * 2.0 + ke[0],
-        g[1] * 2.0 + ke[1],
-        g[2] * 2.0 + ke[2],
-        g[3] * 2.0 + ke[3],
-    ]
+    Point::from(Chart::new(patch).residual(p, &to_array(x)))
 }
 
 /// Residual and Jacobian of the Study quadric and the six leg equations at `x`.
@@ -261,42 +242,6 @@ pub(super) fn leg_u(p: &Params, i: usize, e: &Quat, g: &Quat) -> Quat {
 /// assert!(f.norm() < 1e-12);
 /// ```
 pub fn evaluate(p: &Params, patch: &Patch, x: &Point) -> (Point, Jacobian) {
-    let (e, g) = patch.expand(x);
-    let w = patch.e3_slopes();
-    let ee = dot(&e, &e);
-    let mut f = Point::zeros();
-    let mut jac = [[ZERO; UNKNOWNS]; UNKNOWNS];
-
-    // Study quadric e·g: ∂/∂e = g, ∂/∂g = e.
-    f[0] = dot(&e, &g);
-    put_row(&mut jac, 0, &g, &e, &w);
-
-    for i in 0..6 {
-        let u = leg_u(p, i, &e, &g);
-        let lam = p.lambda[i];
-        f[1 + i] = dot(&u, &u) - lam * ee;
-        // ∂F/∂e = 2 Kᵀu − 2λe = −2 K u − 2λe (K is skew), ∂F/∂g = 4u.
-        let ku = apply_k(&p.d[i], &p.s[i], &u);
-        let de = [
-            (ku[0] + lam * e[0]) * -2.0,
-            (ku[1] + lam * e[1]) * -2.0,
-            (ku[2] + lam * e[2]) * -2.0,
-            (ku[3] + lam * e[3]) * -2.0,
-        ];
-        let dg = [u[0] * 4.0, u[1] * 4.0, u[2] * 4.0, u[3] * 4.0];
-        put_row(&mut jac, 1 + i, &de, &dg, &w);
-    }
-    (f, jac)
-}
-
-/// Writes one Jacobian row from the gradients in the full coordinates `(e, g)`.
-#[inline]
-fn put_row(jac: &mut Jacobian, row: usize, de: &Quat, dg: &Quat, w: &[Complex64; UNKNOWNS]) {
-    let r = &mut jac[row];
-    for k in 0..3 {
-        r[k] = de[k] + de[3] * w[k];
-    }
-    for k in 0..4 {
-        r[3 + k] = dg[k] + de[3] * w[3 + k];
-    }
+    let (f, jac) = Chart::new(patch).evaluate(p, &to_array(x));
+    (Point::from(f), jac)
 }

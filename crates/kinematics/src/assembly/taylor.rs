@@ -13,14 +13,77 @@
 //!
 //! and for the Study quadric `r_k = Σ_{j=1}^{k−1} e_j·g_{k−j}`.
 
+// Index loops with constant bounds are the clearest form of the Cauchy products.
+#![allow(clippy::needless_range_loop)]
+
+use super::chart::{leg_u, to_array, Chart, Vec7};
 use super::linalg::Lu;
-use super::study::{apply_k, dot, leg_u, Params, Patch, Point, Quat, ZERO};
+use super::study::{apply_k, dot, Params, Patch, Point, Quat, ZERO};
 use num_complex::Complex64;
 
 /// Number of Taylor coefficients computed, `x₀ … x₅`.
 pub const TERMS: usize = 6;
 
-/// `Σ_{j=lo}^{k−lo} a_j·a_{k−j}`, summed over each unordered pair once and doubled.
+/// The Taylor coefficients `x₀ … x₅` of the path through `x` at parameters `p`, moving
+/// along `delta`; `lu` factors the Jacobian at `x`.
+pub fn coefficients(
+    p: &Params,
+    delta: &Params,
+    patch: &Patch,
+    x: &Point,
+    lu: &Lu,
+) -> [Point; TERMS] {
+    series(p, delta, &Chart::new(patch), &to_array(x), lu).map(Point::from)
+}
+
+/// The series of the Study coordinates and of the legs' linear forms `u_i`, filled one
+/// order at a time.
+struct Series {
+    x: [Vec7; TERMS],
+    e: [Quat; TERMS],
+    g: [Quat; TERMS],
+    u: [[Quat; TERMS]; 6],
+}
+
+/// [`coefficients`] on plain arrays.
+#[inline(always)]
+pub(super) fn series(
+    p: &Params,
+    delta: &Params,
+    chart: &Chart,
+    x: &Vec7,
+    lu: &Lu,
+) -> [Vec7; TERMS] {
+    let (e0, g0) = chart.expand(x);
+    let mut s = Series {
+        x: [[ZERO; 7]; TERMS],
+        e: [[ZERO; 4]; TERMS],
+        g: [[ZERO; 4]; TERMS],
+        u: [[[ZERO; 4]; TERMS]; 6],
+    };
+    s.x[0] = *x;
+    s.e[0] = e0;
+    s.g[0] = g0;
+    for i in 0..6 {
+        s.u[i][0] = leg_u(p, i, &e0, &g0);
+    }
+    order::<1>(&mut s, p, delta, chart, lu);
+    order::<2>(&mut s, p, delta, chart, lu);
+    order::<3>(&mut s, p, delta, chart, lu);
+    if TERMS > 4 {
+        order::<4>(&mut s, p, delta, chart, lu);
+    }
+    if TERMS > 5 {
+        order::<5>(&mut s, p, delta, chart, lu);
+    }
+    if TERMS > 6 {
+        order::<6>(&mut s, p, delta, chart, lu);
+    }
+    s.x
+}
+
+/// `Σ_{j=lo}^{k−lo} a_j·a_{k−j}`, summed over each unordered pair once and doubled (called
+/// with constant `lo`, `k`, so that it unrolls).
 #[inline(always)]
 fn self_convolution(a: &[Quat; TERMS], lo: usize, k: usize) -> Complex64 {
     let mut s = ZERO;
@@ -36,59 +99,31 @@ fn self_convolution(a: &[Quat; TERMS], lo: usize, k: usize) -> Complex64 {
     s
 }
 
-/// The Taylor coefficients `x₀ … x₅` of the path through `x` at parameters `p`, moving
-/// along `delta`; `lu` factors the Jacobian at `x`.
-pub fn coefficients(
-    p: &Params,
-    delta: &Params,
-    patch: &Patch,
-    x: &Point,
-    lu: &Lu,
-) -> [Point; TERMS] {
-    let w = patch.e3_slopes();
-    let mut xs = [Point::zeros(); TERMS];
-    let mut e: [Quat; TERMS] = [[ZERO; 4]; TERMS];
-    let mut g: [Quat; TERMS] = [[ZERO; 4]; TERMS];
-    let mut u: [[Quat; TERMS]; 6] = [[[ZERO; 4]; TERMS]; 6];
-    let mut dke: [Quat; 6] = [[ZERO; 4]; 6];
-    xs[0] = *x;
-    (e[0], g[0]) = patch.expand(x);
-    for (i, ui) in u.iter_mut().enumerate() {
-        ui[0] = leg_u(p, i, &e[0], &g[0]);
+/// The order-`K` coefficient (see the module documentation), from orders `0 … K−1`.
+#[inline(always)]
+fn order<const K: usize>(s: &mut Series, p: &Params, delta: &Params, chart: &Chart, lu: &Lu) {
+    let mut r = [ZERO; 7];
+    for j in 1..K {
+        r[0] += dot(&s.e[j], &s.g[K - j]);
     }
-    for k in 1..TERMS {
-        let mut r = Point::zeros();
-        for j in 1..k {
-            r[0] += dot(&e[j], &g[k - j]);
-        }
-        let ee_inner = self_convolution(&e, 1, k);
-        let ee_prev = self_convolution(&e, 0, k - 1);
+    let ee_inner = self_convolution(&s.e, 1, K);
+    let ee_prev = self_convolution(&s.e, 0, K - 1);
+    let mut dke = [[ZERO; 4]; 6];
+    for i in 0..6 {
+        dke[i] = apply_k(&delta.d[i], &delta.s[i], &s.e[K - 1]);
+        r[1 + i] = dot(&s.u[i][0], &dke[i]) * 2.0 + self_convolution(&s.u[i], 1, K)
+            - p.lambda[i] * ee_inner
+            - delta.lambda[i] * ee_prev;
+    }
+    let y = lu.solve_array(&r).map(|v| -v);
+    s.x[K] = y;
+    let (ek, gk) = chart.expand_linear(&y);
+    s.e[K] = ek;
+    s.g[K] = gk;
+    if K + 1 < TERMS {
         for i in 0..6 {
-            dke[i] = apply_k(&delta.d[i], &delta.s[i], &e[k - 1]);
-            r[1 + i] = dot(&u[i][0], &dke[i]) * 2.0 + self_convolution(&u[i], 1, k)
-                - p.lambda[i] * ee_inner
-                - delta.lambda[i] * ee_prev;
-        }
-        let y = -lu.solve(&r);
-        xs[k] = y;
-        let mut e3 = ZERO;
-        for (wj, yj) in w.iter().zip(y.iter()) {
-            e3 += wj * yj;
-        }
-        e[k] = [y[0], y[1], y[2], e3];
-        g[k] = [y[3], y[4], y[5], y[6]];
-        if k + 1 < TERMS {
-            for i in 0..6 {
-                let ke = apply_k(&p.d[i], &p.s[i], &e[k]);
-                let (gk, dk) = (&g[k], &dke[i]);
-                u[i][k] = [
-                    gk[0] * 2.0 + ke[0] + dk[0],
-                    gk[1] * 2.0 + ke[1] + dk[1],
-                    gk[2] * 2.0 + ke[2] + dk[2],
-                    gk[3] * 2.0 + ke[3] + dk[3],
-                ];
-            }
+            let ke = apply_k(&p.d[i], &p.s[i], &ek);
+            s.u[i][K] = std::array::from_fn(|c| gk[c] * 2.0 + ke[c] + dke[i][c]);
         }
     }
-    xs
 }

@@ -9,11 +9,12 @@
 //!
 //! Everything is fixed-size: a step allocates nothing.
 
+use super::chart::{norm_sqr, to_array, Chart, Vec7};
 use super::error::AssemblyError;
 use super::linalg::Lu;
 use super::path::ParameterPath;
-use super::study::{evaluate, residual, Params, Patch, Point};
-use super::taylor::{coefficients, TERMS};
+use super::study::{Params, Patch, Point};
+use super::taylor::{series, TERMS};
 use num_complex::Complex64;
 
 /// Settings of the path tracker.
@@ -127,35 +128,43 @@ pub enum PathEnd {
     },
 }
 
-fn rel_norm(dx: &Point, x: &Point) -> f64 {
-    dx.norm() / (1.0 + x.norm())
+fn norm(x: &Vec7) -> f64 {
+    norm_sqr(x).sqrt()
+}
+
+fn rel_norm(dx: &Vec7, x: &Vec7) -> f64 {
+    norm(dx) / (1.0 + norm(x))
 }
 
 /// `Σ c_k σ^k` by Horner's rule.
-fn horner(c: &[Point; TERMS], sigma: Complex64) -> Point {
+#[inline(always)]
+fn horner(c: &[Vec7; TERMS], sigma: Complex64) -> Vec7 {
     let mut x = c[TERMS - 1];
     for k in (0..TERMS - 1).rev() {
-        x = x * sigma + c[k];
+        for (xi, ci) in x.iter_mut().zip(c[k].iter()) {
+            *xi = *xi * sigma + ci;
+        }
     }
     x
 }
 
 /// Tracks one solution `x_start` of the start parameters (`t = 1`) to the target (`t = 0`).
 pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSettings) -> PathEnd {
+    let chart = Chart::new(patch);
     let mut t = 1.0;
-    let mut x = *x_start;
+    let mut x = to_array(x_start);
     let mut p = path.params_at(t);
-    let Some(mut lu) = Lu::factor(&evaluate(&p, patch, &x).1) else {
+    let Some(mut lu) = Lu::factor(&chart.evaluate(&p, &x).1) else {
         return PathEnd::Failed { t };
     };
     let mut h_limit = s.max_step;
     let mut steps = 0;
     let mut tries = 0;
     while t > 0.0 {
-        let c = coefficients(&p, path.direction(), patch, &x, &lu);
+        let c = series(&p, path.direction(), &chart, &x, &lu);
         let (tau0, dtau) = path.tau(t);
-        let last = c[TERMS - 1].norm();
-        let scale = 1.0 + x.norm();
+        let last = norm(&c[TERMS - 1]);
+        let scale = 1.0 + norm(&x);
         let sigma = if last > 0.0 {
             0.9 * (s.predictor_tolerance * scale / last).powf(1.0 / (TERMS - 1) as f64)
         } else {
@@ -165,12 +174,12 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
         loop {
             tries += 1;
             if tries > s.max_steps || h < s.min_step {
-                return stopped(patch, &x, t, s);
+                return stopped(&chart, &x, t, s);
             }
             let t1 = if h >= t { 0.0 } else { t - h };
             let mut x1 = horner(&c, path.tau(t1).0 - tau0);
             let p1 = path.params_at(t1);
-            if correct(&p1, patch, &mut x1, &mut lu, s) {
+            if correct(&p1, &chart, &mut x1, &mut lu, s) {
                 (t, x, p) = (t1, x1, p1);
                 h_limit = (2.0 * h).min(s.max_step);
                 break;
@@ -178,23 +187,26 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
             h *= 0.5;
         }
         steps += 1;
-        if x.norm() > s.divergence_bound {
+        if norm(&x) > s.divergence_bound {
             return PathEnd::Diverged { t };
         }
     }
-    match refine(path.target(), patch, &x, 8) {
-        Some(x) => PathEnd::Finite { x, steps },
-        None => stopped(patch, &x, 0.0, s),
+    match refine_array(path.target(), &chart, &x, 8) {
+        Some(x) => PathEnd::Finite {
+            x: Point::from(x),
+            steps,
+        },
+        None => stopped(&chart, &x, 0.0, s),
     }
 }
 
 /// The end of a path that could not go on: at infinity when it stopped near the target
 /// (`t <` [`TrackSettings::infinity_zone`]) with `e` negligible next to `g` (the translation
 /// `t = 2 g e* / e·e` grows without bound), failed otherwise.
-fn stopped(patch: &Patch, x: &Point, t: f64, s: &TrackSettings) -> PathEnd {
-    let (e, _) = patch.expand(x);
+fn stopped(chart: &Chart, x: &Vec7, t: f64, s: &TrackSettings) -> PathEnd {
+    let (e, _) = chart.expand(x);
     let e_norm = e.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-    if t < s.infinity_zone && e_norm < s.infinity_ratio * x.norm() {
+    if t < s.infinity_zone && e_norm < s.infinity_ratio * norm(x) {
         PathEnd::Diverged { t }
     } else {
         PathEnd::Failed { t }
@@ -203,15 +215,18 @@ fn stopped(patch: &Patch, x: &Point, t: f64, s: &TrackSettings) -> PathEnd {
 
 /// Newton's corrector at parameters `p` from the predicted point `x`, in place. On
 /// success `lu` holds the factorization of the last iteration's Jacobian.
-fn correct(p: &Params, patch: &Patch, x: &mut Point, lu: &mut Lu, s: &TrackSettings) -> bool {
+#[inline(always)]
+fn correct(p: &Params, chart: &Chart, x: &mut Vec7, lu: &mut Lu, s: &TrackSettings) -> bool {
     let mut last = f64::INFINITY;
     for _ in 0..3 {
-        let (f, jac) = evaluate(p, patch, x);
+        let (f, jac) = chart.evaluate(p, x);
         let Some(fresh) = Lu::factor(&jac) else {
             return false;
         };
-        let dx = fresh.solve(&f);
-        *x -= dx;
+        let dx = fresh.solve_array(&f);
+        for (xi, di) in x.iter_mut().zip(dx.iter()) {
+            *xi -= di;
+        }
         let n = rel_norm(&dx, x);
         if !n.is_finite() || n > s.max_contraction * last {
             return false;
@@ -232,12 +247,16 @@ fn correct(p: &Params, patch: &Patch, x: &mut Point, lu: &mut Lu, s: &TrackSetti
 /// it does not converge to a correction below `1e-7` (relative: the accuracy an endpoint
 /// with a Jacobian condition number near `1e8` still reaches) within `max_iter`.
 pub fn refine(p: &Params, patch: &Patch, x0: &Point, max_iter: usize) -> Option<Point> {
+    refine_array(p, &Chart::new(patch), &to_array(x0), max_iter).map(Point::from)
+}
+
+fn refine_array(p: &Params, chart: &Chart, x0: &Vec7, max_iter: usize) -> Option<Vec7> {
     let mut x = *x0;
     let mut last = f64::INFINITY;
     let mut converged = false;
     for _ in 0..max_iter {
-        let (f, jac) = evaluate(p, patch, &x);
-        let dx = Lu::factor(&jac)?.solve(&f);
+        let (f, jac) = chart.evaluate(p, &x);
+        let dx = Lu::factor(&jac)?.solve_array(&f);
         let n = rel_norm(&dx, &x);
         if !n.is_finite() {
             return None;
@@ -245,14 +264,16 @@ pub fn refine(p: &Params, patch: &Patch, x0: &Point, max_iter: usize) -> Option<
         if n >= last {
             break;
         }
-        x -= dx;
+        for (xi, di) in x.iter_mut().zip(dx.iter()) {
+            *xi -= di;
+        }
         converged = n <= 1e-7;
         if n <= 1e-15 {
             break;
         }
         last = n;
     }
-    if converged && residual(p, patch, &x).iter().all(|f| f.is_finite()) {
+    if converged && chart.residual(p, &x).iter().all(|f| f.is_finite()) {
         Some(x)
     } else {
         None
