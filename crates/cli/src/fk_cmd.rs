@@ -193,7 +193,7 @@ fn solve(
                 solutions: all
                     .real
                     .iter()
-                    .map(|m| PoseJson::new(g, &m.pose, m.residual, 0))
+                    .map(|m| PoseJson::new(g, &m.pose, m.residual, m.iterations))
                     .collect(),
                 finite_solutions: Some(all.finite_solutions),
                 complex_solutions: complex.then(|| {

@@ -1,12 +1,13 @@
 //! Work done by the all-modes forward kinematics on random generic robots: steps per path
-//! and single-thread CPU time per instance (for profiling, e.g. under callgrind).
+//! and time per instance on one thread and on rayon's pool (for profiling, e.g. under
+//! callgrind).
 //!
 //! ```text
 //! cargo run --release -p stewart-kinematics --example assembly_profile -- [INSTANCES]
 //! ```
 //!
 //! The instances are those of the `fk_all` benchmark (same seeds and distributions). Each
-//! is solved on the calling thread (`parallel: false`); the paths of the first homotopy
+//! is solved on the calling thread (`parallel: false`), then on rayon's pool; the paths of the first homotopy
 //! run are then tracked once more one by one to count their steps.
 
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -96,20 +97,27 @@ fn main() {
     if let Some(v) = std::env::args().nth(3).and_then(|s| s.parse().ok()) {
         opts.tracking.max_step = v;
     }
-    let clock = Instant::now();
     let mut attempts = 0;
     let mut real = 0;
-    for (base, platform, lengths) in &set {
-        let all = black_box(solve_all(base, platform, lengths, &opts).expect("valid instance"));
-        assert_eq!(
-            all.finite_solutions, 40,
-            "a generic instance has 40 solutions"
-        );
-        attempts += all.attempts;
-        real += all.real.len();
-    }
-    let per_instance = clock.elapsed().as_secs_f64() / n as f64;
-
+    let mut run = |opts: &AllOptions| {
+        let clock = Instant::now();
+        for (base, platform, lengths) in &set {
+            let all = black_box(solve_all(base, platform, lengths, opts).expect("valid instance"));
+            assert_eq!(
+                all.finite_solutions, 40,
+                "a generic instance has 40 solutions"
+            );
+            attempts += all.attempts;
+            real += all.real.len();
+        }
+        clock.elapsed().as_secs_f64() / n as f64
+    };
+    let per_instance = run(&opts);
+    let pooled = run(&AllOptions {
+        parallel: true,
+        ..opts
+    });
+    let (attempts, real) = (attempts / 2, real / 2);
     let start = StartSystem::builtin();
     let (mut steps, mut paths, mut most) = (0usize, 0usize, 0usize);
     for inst in &set {
@@ -129,8 +137,10 @@ fn main() {
     }
     println!("instances            {n}");
     println!(
-        "time per instance    {:.3} ms (one thread)",
-        per_instance * 1e3
+        "time per instance    {:.3} ms (one thread), {:.3} ms (rayon pool, {} threads)",
+        per_instance * 1e3,
+        pooled * 1e3,
+        rayon::current_num_threads()
     );
     println!(
         "homotopy runs        {:.3} per instance",

@@ -20,6 +20,9 @@ fn check(inst: &Instance, opts: &AllOptions) -> usize {
         assert!(r <= 1e-12, "{inst:?}: residual {r:e}");
         assert!(m.residual <= 1e-12 && (m.residual - r).abs() <= 1e-15);
         assert!(m.condition_number >= 1.0);
+        // The polish starts from a path endpoint already refined by complex Newton to
+        // rounding level, so it takes at most two real Newton steps.
+        assert!(m.iterations <= 2, "{inst:?}: {m:?}");
     }
     let found = all
         .real

@@ -31,16 +31,17 @@ fn legs(
 }
 
 /// Newton's method on the six leg equations from `pose`, until the residual stops
-/// shrinking; returns the best pose met and its residual.
+/// shrinking; returns the best pose met, its residual and the number of Newton steps that
+/// led to it.
 pub(super) fn polish(
     base: &[Vector3<f64>; 6],
     platform: &[Vector3<f64>; 6],
     lengths: &[f64; 6],
     pose: &Isometry3<f64>,
-) -> (Isometry3<f64>, f64) {
-    let mut best = (*pose, f64::INFINITY);
+) -> (Isometry3<f64>, f64, usize) {
+    let mut best = (*pose, f64::INFINITY, 0);
     let mut cur = *pose;
-    for _ in 0..12 {
+    for steps in 0..12 {
         let (res, jac) = legs(base, platform, lengths, &cur);
         let r = res.amax();
         if !r.is_finite() {
@@ -48,7 +49,7 @@ pub(super) fn polish(
         }
         let shrinking = r < 0.5 * best.1;
         if r < best.1 {
-            best = (cur, r);
+            best = (cur, r, steps);
         }
         if r == 0.0 || !shrinking {
             break;

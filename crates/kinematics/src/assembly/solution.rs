@@ -10,6 +10,9 @@ pub struct AssemblyMode {
     pub pose: Isometry3<f64>,
     /// Largest leg-length error `max |C_i − l_i|` after the polish, m.
     pub residual: f64,
+    /// Newton iterations of the real polish (on the six leg equations, from the endpoint
+    /// of the homotopy path) that reached this pose.
+    pub iterations: usize,
     /// Condition number of the dimensionless 6×6 leg Jacobian at the pose (the measure of
     /// [`crate::conditioning`]).
     pub condition_number: f64,

@@ -69,7 +69,14 @@ pub fn solve_all(
         attempts += 1;
         let run = |x: &Point| track(&path, &start.patch, x, &settings);
         let ends: Vec<PathEnd> = if opts.parallel {
-            start.solutions.par_iter().map(run).collect()
+            // One path per task: path lengths vary several-fold, so the pool balances
+            // them one by one.
+            start
+                .solutions
+                .par_iter()
+                .with_max_len(1)
+                .map(run)
+                .collect()
         } else {
             start.solutions.iter().map(run).collect()
         };
@@ -112,7 +119,7 @@ pub fn solve_all(
         if study.relative_imaginary() <= opts.imaginary_tolerance {
             let (q, t) = study.real_pose();
             let guess = scaled.unscale(&q, &t);
-            let (pose, residual) = polish(base, platform, lengths, &guess);
+            let (pose, residual, iterations) = polish(base, platform, lengths, &guess);
             if residual <= opts.residual_tolerance {
                 is_real = true;
                 if !real
@@ -123,6 +130,7 @@ pub fn solve_all(
                     real.push(AssemblyMode {
                         pose,
                         residual,
+                        iterations,
                         condition_number,
                     });
                 }
