@@ -33,6 +33,55 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
     })
 }
 
+/// A file written piece by piece to a temporary sibling and renamed into place by
+/// [`AtomicFile::commit`]; dropped uncommitted (an error on the way), it is removed.
+pub struct AtomicFile {
+    path: PathBuf,
+    tmp: PathBuf,
+    writer: Option<std::io::BufWriter<fs::File>>,
+}
+
+impl AtomicFile {
+    /// Starts writing `path`.
+    pub fn create(path: &Path) -> CliResult<Self> {
+        let tmp = temp_sibling(path);
+        let file = fs::File::create(&tmp)
+            .map_err(|e| CliError::input(format!("cannot write {}: {e}", path.display())))?;
+        Ok(AtomicFile {
+            path: path.to_path_buf(),
+            tmp,
+            writer: Some(std::io::BufWriter::new(file)),
+        })
+    }
+
+    /// The buffered writer of the temporary file.
+    pub fn writer(&mut self) -> &mut impl Write {
+        self.writer.as_mut().expect("present until commit")
+    }
+
+    /// Flushes, syncs and renames the file into place.
+    pub fn commit(mut self) -> CliResult<()> {
+        let w = self.writer.take().expect("present until commit");
+        let result = w
+            .into_inner()
+            .map_err(|e| e.into_error())
+            .and_then(|f| f.sync_all())
+            .and_then(|()| fs::rename(&self.tmp, &self.path));
+        result.map_err(|e| {
+            let _ = fs::remove_file(&self.tmp);
+            CliError::input(format!("cannot write {}: {e}", self.path.display()))
+        })
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.writer.take().is_some() {
+            let _ = fs::remove_file(&self.tmp);
+        }
+    }
+}
+
 /// Removes stale results of an earlier run (the listed file names) before a new run starts,
 /// so that a failing run cannot leave an old, complete-looking summary behind.
 pub fn remove_stale(dir: &Path, names: &[&str]) -> CliResult<()> {

@@ -87,12 +87,67 @@ fn batch_solves_rows_and_reports_time_and_failures() {
     writeln!(csv, "l1,l2,l3,l4,l5,l6").unwrap();
     writeln!(csv, "0.65,0.66,0.64,0.67,0.65,0.66").unwrap();
     writeln!(csv, "0.651,0.66,0.641,0.67,0.65,0.662").unwrap();
-    writeln!(csv, "0.65,0.66,0.64,0.67,0.65,3.0").unwrap();
+    // Within the stroke but unreachable: alternate legs at both ends of it.
+    writeln!(csv, "0.45,0.85,0.45,0.85,0.45,0.85").unwrap();
+    writeln!(csv, "0.65,0.66,0.64,0.67,0.65,0.66").unwrap();
     let v = json_stdout(stewart().args(["fk", "--batch", csv.path().to_str().unwrap(), "--json"]));
-    assert_eq!(v["rows"], 3);
-    assert_eq!(v["solved"], 2);
+    assert_eq!(v["rows"], 4);
+    assert_eq!(
+        (v["solved"].as_u64(), v["failed"].as_u64()),
+        (Some(3), Some(1))
+    );
     assert_eq!(v["failures"][0]["line"], 4);
     assert!(v["solve_ns_per_item"].as_f64().unwrap() > 0.0);
+    let poses = v["poses"].as_array().unwrap();
+    assert_eq!(poses.len(), 4);
+    assert!(poses[2].is_null());
+    // The row after the failure is solved too: the same lengths as row 1, the same pose.
+    let (again, first) = (poses[3].as_array().unwrap(), poses[0].as_array().unwrap());
+    for (a, b) in again.iter().zip(first) {
+        let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+        assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    }
+    // The same solves as CSV to a file, and the JSON report alone on stdout.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("poses.csv");
+    let r = json_stdout(
+        stewart()
+            .args([
+                "fk",
+                "--batch",
+                csv.path().to_str().unwrap(),
+                "--json",
+                "--out",
+            ])
+            .arg(&out),
+    );
+    assert!(r.get("poses").is_none());
+    assert_eq!(r["failed"], 1);
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 5);
+    assert!(lines[0].starts_with("x,y,z,roll_deg"));
+    assert!(lines[3].ends_with(",failed") && lines[4].ends_with(",ok"));
+}
+
+/// A row outside the actuator limits is bad input, as it is for `--lengths`: refused with
+/// its line before anything is written.
+#[test]
+fn batch_rows_outside_the_limits_are_refused_before_any_output() {
+    let mut csv = tempfile::Builder::new().suffix(".csv").tempfile().unwrap();
+    writeln!(csv, "0.65,0.66,0.64,0.67,0.65,0.66").unwrap();
+    writeln!(csv, "0.65,0.66,0.64,0.67,0.65,3.0").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("poses.csv");
+    let mut cmd = stewart();
+    cmd.args(["fk", "--batch", csv.path().to_str().unwrap(), "--out"])
+        .arg(&out);
+    one_line_error(
+        &mut cmd,
+        2,
+        "line 2: l6 = 3 m is outside the actuator limits",
+    );
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
 }
 
 #[test]
@@ -297,4 +352,18 @@ fn batch_writes_csv_with_header_guesses_and_out_file() {
     let written = std::fs::read_to_string(&path).unwrap();
     assert_eq!(written.lines().count(), 3);
     assert!(written.lines().all(|l| !l.ends_with("failed")));
+}
+
+/// Identical parallel rings at lengths 1: the only pose, ring 2 straight above ring 1, is
+/// singular (all legs parallel). `--method all` finds no real mode there and says so with
+/// exit code 1 instead of an empty success.
+#[test]
+fn all_modes_without_a_real_solution_is_a_failed_computation() {
+    let g = toml_file(
+        "[joints]\nbase = [[1,0,0],[0,1,0],[-1,0,0],[0,-1,0],[0.7,0.7,0],[-0.7,0.7,0]]\nplatform = [[1,0,0],[0,1,0],[-1,0,0],[0,-1,0],[0.7,0.7,0],[-0.7,0.7,0]]\n",
+    );
+    let mut cmd = stewart();
+    cmd.args(["fk", "--geometry", g.path().to_str().unwrap()])
+        .args(["--lengths", "1,1,1,1,1,1", "--method", "all", "--json"]);
+    one_line_error(&mut cmd, 1, "no real assembly mode");
 }
