@@ -1,16 +1,20 @@
 //! From a scenario to a model: the legs from the Stewart geometry, the cables cut so that
 //! the car hangs at its design position in still air, the damping set from the modes.
 //!
-//! Cable design. At the design position the whole assembly (car, locked legs at their
-//! nominal lengths, platform) must be in equilibrium under gravity and the cables. With
-//! the stabilizing cables' pretensions given, the suspension tensions `T` solve the six
-//! equations `A T = b` (force and moment about the car's centre of mass); the minimum-norm
-//! solution `T = Aᵀ(AAᵀ)⁻¹b` is taken, which for a symmetric layout gives equal tensions.
-//! Each cable's stiffness is Ernst's equivalent `EA_eff` at its tension
-//! ([`crate::cable::ernst_stiffness`]) and its unstretched length `L_u = L / (1 + T/EA_eff)`.
+//! Cable design ([`crate::cable_design`]): at the design position the whole assembly (car,
+//! locked legs at their nominal lengths, platform) must be in equilibrium under gravity and
+//! the cables, each cable an elastic catenary carrying its own weight. With the
+//! stabilizing cables' pretensions given, the suspension cables' horizontal tensions are
+//! the minimum-norm Gauss–Newton solution of the six equilibrium equations (equal
+//! tensions for a symmetric layout) and their unstretched lengths follow.
+//!
+//! Damping: every cable gets the stiffness-proportional damping `β K` of its tangent
+//! stiffness. The modal damping ratio of the lowest mode is linear in `β`, so after a
+//! modal analysis with the trial `β₀ = 2ζ/ω₁` the factor is rescaled by `ζ/ζ₁(β₀)`: the
+//! lowest mode then has exactly the scenario's `cable_damping_ratio`.
 
 use crate::body::{BodyState, Inertia};
-use crate::cable::{ernst_stiffness, Cable, CableKind};
+use crate::cable_design::cut;
 use crate::config::Scenario;
 use crate::error::SuspensionError;
 use crate::leg::{Leg, LegBodies};
@@ -18,7 +22,7 @@ use crate::modal::{modes, Modes};
 use crate::model::{EndStops, Model};
 use crate::statics::{equilibrium, Equilibrium, Hold};
 use crate::wind::Drag;
-use nalgebra::{DMatrix, DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use stewart_kinematics::leg_lengths;
 
 /// A built scenario: the model and its reference configuration.
@@ -118,15 +122,24 @@ pub fn build(scn: &Scenario) -> Result<System, SuspensionError> {
         scn.car.position[2],
     );
     let plat_pose = model.platform_pose_from_relative(&car_pose, &home);
-    let tensions = design_tensions(&model, scn, &car_pose, &plat_pose)?;
-    model.cables = cut_cables(scn, &car_pose, &tensions, g);
+    let (fg, mg) = gravity_wrench(&model, &car_pose, &plat_pose)?;
+    let cut_cables = cut(&scn.cables, &car_pose, &fg, &mg, g)?;
+    let tensions = cut_cables.tensions;
+    model.cables = cut_cables.cables;
     let hold = Hold::Locked(nominal_lengths);
     let design = equilibrium(&model, &car_pose, &plat_pose, &hold, &Vector3::zeros())?;
-    let undamped = modes(&model, &design.car, &design.platform, &Vector3::zeros())?;
-    let beta = 2.0 * scn.environment.cable_damping_ratio
-        / (2.0 * std::f64::consts::PI * undamped.frequencies[0]);
-    for c in &mut model.cables {
-        c.damping = beta * c.stiffness;
+    let zeta = scn.environment.cable_damping_ratio;
+    if zeta > 0.0 {
+        let undamped = modes(&model, &design.car, &design.platform, &Vector3::zeros())?;
+        let beta0 = 2.0 * zeta / (2.0 * std::f64::consts::PI * undamped.frequencies[0]);
+        set_damping(&mut model, beta0);
+        let trial = modes(&model, &design.car, &design.platform, &Vector3::zeros())?;
+        if trial.damping[0].is_nan() || trial.damping[0] <= 0.0 {
+            return Err(SuspensionError::Linearization(
+                "the cables do not damp the lowest mode".into(),
+            ));
+        }
+        set_damping(&mut model, beta0 * zeta / trial.damping[0]);
     }
     let modes = modes(&model, &design.car, &design.platform, &Vector3::zeros())?;
     let target = model.ring2_pose(&design.platform);
@@ -172,79 +185,9 @@ fn gravity_wrench(
     Ok((force, moment))
 }
 
-/// Tensions of all cables at the design position (see the module docs).
-fn design_tensions(
-    model: &Model,
-    scn: &Scenario,
-    car: &Isometry3<f64>,
-    plat: &Isometry3<f64>,
-) -> Result<Vec<f64>, SuspensionError> {
-    let (fg, mg) = gravity_wrench(model, car, plat)?;
-    let rc = car.translation.vector;
-    let column = |i: usize| -> [f64; 6] {
-        let c = &scn.cables[i];
-        let p = car * nalgebra::Point3::from(Vector3::from(c.attachment));
-        let e = (Vector3::from(c.anchor) - p.coords).normalize();
-        let m = (p.coords - rc).cross(&e);
-        [e.x, e.y, e.z, m.x, m.y, m.z]
-    };
-    let mut b = DVector::from_vec(vec![-fg.x, -fg.y, -fg.z, -mg.x, -mg.y, -mg.z]);
-    let susp: Vec<usize> = (0..scn.cables.len())
-        .filter(|&i| scn.cables[i].kind == CableKind::Suspension)
-        .collect();
-    let mut tensions = vec![0.0; scn.cables.len()];
-    for (i, c) in scn.cables.iter().enumerate() {
-        if let Some(t) = c.pretension {
-            let col = column(i);
-            for k in 0..6 {
-                b[k] -= t * col[k];
-            }
-            tensions[i] = t;
-        }
+/// Sets every cable's stiffness-proportional damping factor `β`, s.
+fn set_damping(model: &mut Model, beta: f64) {
+    for c in &mut model.cables {
+        c.damping = beta;
     }
-    let a = DMatrix::from_fn(6, susp.len(), |k, j| column(susp[j])[k]);
-    let aat = &a * a.transpose();
-    let y = aat.lu().solve(&b).ok_or_else(|| SuspensionError::Layout {
-        field: "cables".into(),
-        why: "the suspension cables cannot balance every force and moment (their directions are not independent)".into(),
-    })?;
-    let t = a.transpose() * y;
-    for (j, &i) in susp.iter().enumerate() {
-        if t[j].is_nan() || t[j] <= 0.0 {
-            return Err(SuspensionError::Layout {
-                field: format!("cables[{i}]"),
-                why: format!(
-                    "would need a tension of {:.1} N to hold the car; a cable can only pull",
-                    t[j]
-                ),
-            });
-        }
-        tensions[i] = t[j];
-    }
-    Ok(tensions)
-}
-
-/// The cables cut to carry `tensions` at the design position.
-fn cut_cables(scn: &Scenario, car: &Isometry3<f64>, tensions: &[f64], g: f64) -> Vec<Cable> {
-    scn.cables
-        .iter()
-        .zip(tensions)
-        .map(|(c, &t)| {
-            let attachment = Vector3::from(c.attachment);
-            let anchor = Vector3::from(c.anchor);
-            let chord = anchor - (car * nalgebra::Point3::from(attachment)).coords;
-            let length = chord.norm();
-            let span = (chord.x * chord.x + chord.y * chord.y).sqrt();
-            let ea = ernst_stiffness(c.ea, c.mass_per_length, g, span, t);
-            let unstretched = length / (1.0 + t / ea);
-            Cable {
-                kind: c.kind,
-                anchor,
-                attachment,
-                unstretched,
-                stiffness: ea / unstretched,
-                damping: 0.0,
-            }
-        })
-        .collect()
 }

@@ -1,15 +1,18 @@
-//! Cables: tension-only axial spring-dampers from a fixed anchor to a point of the car.
+//! Cables from a fixed anchor to a point of the car: elastic catenaries with their weight
+//! ([`crate::catenary`]), or straight tension-only springs when weightless.
 //!
-//! A taut cable of unstretched length `L_u` and stiffness `k = EA_eff / L_u` carries
-//!
-//! ```text
-//! T = max(0, k (L − L_u) + c L̇)   when L > L_u,     T = 0 (slack) otherwise,
-//! ```
-//!
-//! pulling the car towards the anchor. Its elastic energy is `½ k (L − L_u)²` when taut.
+//! A cable of weight `w > 0` per length is solved as Irvine's elastic catenary between the
+//! attachment and the anchor at every evaluation (quasi-static: the cable's own inertia is
+//! not modelled); it pulls the car along the end tangent with `H ê + V ẑ`. A weightless
+//! cable of unstretched length `L_u` and stiffness `k = EA/L_u` pulls along the chord with
+//! `T = k (L − L_u)` when `L > L_u` and is slack (`T = 0`) otherwise. Either way the
+//! damping is stiffness-proportional: `F_d = β Ḟ_el`, `β` times the rate of the elastic end
+//! force along the motion (`β K v` with `K` the cable's full tangent stiffness), which
+//! dissipates `β vᵀKv ≥ 0`.
 
 use crate::body::Snapshot;
-use nalgebra::Vector3;
+use crate::catenary::{Catenary, EndForce};
+use nalgebra::{Matrix2, Vector2, Vector3};
 
 /// What a cable is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
@@ -19,6 +22,18 @@ pub enum CableKind {
     Suspension,
     /// A pretension stabilizing cable, usually pulling down and out.
     Stabilizing,
+}
+
+/// A catenary solution kept as the start of later solves: its span, end force and end
+/// stiffness, from which a first-order prediction starts Newton's method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WarmStart {
+    /// Span `(l, h)`, m.
+    pub span: Vector2<f64>,
+    /// End force `(H, V)`, N.
+    pub force: Vector2<f64>,
+    /// `∂(H, V)/∂(l, h)`, N/m.
+    pub stiffness: Matrix2<f64>,
 }
 
 /// One cable of the built model.
@@ -32,60 +47,137 @@ pub struct Cable {
     pub attachment: Vector3<f64>,
     /// Unstretched length `L_u`, m.
     pub unstretched: f64,
-    /// Axial stiffness `EA_eff / L_u`, N/m.
-    pub stiffness: f64,
-    /// Axial viscous damping `c`, N·s/m.
+    /// Axial stiffness `EA`, N.
+    pub ea: f64,
+    /// Weight per unstretched length `w`, N/m (0: a straight spring).
+    pub weight: f64,
+    /// Stiffness-proportional damping factor `β`, s.
     pub damping: f64,
+    /// Where the catenary solves start from (the design solution), if known.
+    pub warm: Option<WarmStart>,
 }
 
 /// A cable's state at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CableState {
-    /// Chord length `L`, m.
-    pub length: f64,
-    /// `L̇`, m/s.
-    pub rate: f64,
-    /// Unit vector from the attachment towards the anchor.
-    pub pull: Vector3<f64>,
-    /// Elastic part of the tension (zero when slack), N.
-    pub elastic: f64,
-    /// Tension `T >= 0`, N.
+    /// Elastic end force on the car (zero when slack), N.
+    pub elastic: Vector3<f64>,
+    /// Total end force on the car, elastic plus damping, N.
+    pub force: Vector3<f64>,
+    /// Tension at the car, `|force|` (zero when slack), N.
     pub tension: f64,
+    /// Power of the damping force on the car (≤ 0), W.
+    pub damping_power: f64,
+}
+
+/// Horizontal unit vector `ê`, horizontal distance `l` and height `h` of the anchor seen
+/// from the attachment point `p`.
+#[inline]
+fn span_of(anchor: &Vector3<f64>, p: &Vector3<f64>) -> (Vector3<f64>, f64, f64) {
+    let d = anchor - p;
+    let l = d.x.hypot(d.y);
+    (Vector3::new(d.x / l, d.y / l, 0.0), l, d.z)
 }
 
 impl Cable {
-    /// Length, rate and tension for the car snapshot.
+    /// The catenary of this cable.
     #[inline]
-    pub fn state(&self, car: &Snapshot) -> CableState {
-        let p = car.point(&self.attachment);
-        let d = self.anchor - p;
-        let length = d.norm();
-        let pull = d / length;
-        let rate = -pull.dot(&car.point_velocity(&self.attachment));
-        let stretch = length - self.unstretched;
-        let (elastic, tension) = if stretch > 0.0 {
-            let e = self.stiffness * stretch;
-            (e, (e + self.damping * rate).max(0.0))
-        } else {
-            (0.0, 0.0)
-        };
-        CableState {
-            length,
-            rate,
-            pull,
-            elastic,
-            tension,
+    pub fn catenary(&self) -> Catenary {
+        Catenary {
+            unstretched: self.unstretched,
+            ea: self.ea,
+            weight: self.weight,
         }
     }
 
-    /// Elastic energy `½ k (L − L_u)²` (zero when slack), J.
+    /// The end force of the catenary spanning `(l, h)`, started from the warm start's
+    /// first-order prediction.
     #[inline]
-    pub fn energy(&self, car: &Snapshot) -> f64 {
-        let stretch = (self.anchor - car.point(&self.attachment)).norm() - self.unstretched;
-        if stretch > 0.0 {
-            0.5 * self.stiffness * stretch * stretch
+    pub fn end_force(&self, l: f64, h: f64) -> Option<EndForce> {
+        let cat = self.catenary();
+        let start = self.warm.map(|w| {
+            let f = w.force + w.stiffness * (Vector2::new(l, h) - w.span);
+            (f.x, f.y)
+        });
+        cat.solve(l, h, start).or_else(|| cat.solve(l, h, None))
+    }
+
+    /// The warm start at the car pose `car` (the catenary's solution there).
+    pub fn warm_start_at(&self, car: &Snapshot) -> Option<WarmStart> {
+        let (_, l, h) = span_of(&self.anchor, &car.point(&self.attachment));
+        let f = self.catenary().solve(l, h, None)?;
+        Some(WarmStart {
+            span: Vector2::new(l, h),
+            force: Vector2::new(f.horizontal, f.vertical),
+            stiffness: f.flexibility.try_inverse()?,
+        })
+    }
+
+    /// End forces and tension for the car snapshot; `None` if the catenary has no
+    /// solution (a vertical cable, or no convergence).
+    #[inline]
+    pub fn state(&self, car: &Snapshot) -> Option<CableState> {
+        let p = car.point(&self.attachment);
+        let v = car.point_velocity(&self.attachment);
+        let (elastic, rate) = if self.weight > 0.0 {
+            let (e, l, h) = span_of(&self.anchor, &p);
+            let f = self.end_force(l, h)?;
+            let elastic = e * f.horizontal + Vector3::z() * f.vertical;
+            let rate = if self.damping != 0.0 {
+                let vh = Vector3::new(v.x, v.y, 0.0);
+                let dspan = Vector2::new(-e.dot(&vh), -v.z);
+                let df = f.flexibility.try_inverse()? * dspan;
+                let de = -(vh - e * e.dot(&vh)) / l;
+                e * df.x + de * f.horizontal + Vector3::z() * df.y
+            } else {
+                Vector3::zeros()
+            };
+            (elastic, rate)
         } else {
-            0.0
+            let d = self.anchor - p;
+            let length = d.norm();
+            let pull = d / length;
+            let stretch = length - self.unstretched;
+            if stretch <= 0.0 {
+                return Some(CableState {
+                    elastic: Vector3::zeros(),
+                    force: Vector3::zeros(),
+                    tension: 0.0,
+                    damping_power: 0.0,
+                });
+            }
+            let k = self.ea / self.unstretched;
+            let t = k * stretch;
+            let axial = pull.dot(&v);
+            let rate = -pull * (k * axial) - (v - pull * axial) * (t / length);
+            (pull * t, rate)
+        };
+        let damping = rate * self.damping;
+        let force = elastic + damping;
+        Some(CableState {
+            elastic,
+            force,
+            tension: force.norm(),
+            damping_power: damping.dot(&v),
+        })
+    }
+
+    /// Elastic and gravitational energy of the cable, J: `Ψ + W z_B` of the catenary
+    /// (strain energy plus `∫ w z ds`), or `½ k (L − L_u)²` for a weightless taut cable.
+    pub fn energy(&self, car: &Snapshot) -> Option<f64> {
+        let p = car.point(&self.attachment);
+        if self.weight > 0.0 {
+            let (_, l, h) = span_of(&self.anchor, &p);
+            let f = self.end_force(l, h)?;
+            let cat = self.catenary();
+            Some(cat.potential(l, h, &f) + self.weight * self.unstretched * self.anchor.z)
+        } else {
+            let stretch = (self.anchor - p).norm() - self.unstretched;
+            Some(if stretch > 0.0 {
+                0.5 * self.ea / self.unstretched * stretch * stretch
+            } else {
+                0.0
+            })
         }
     }
 }

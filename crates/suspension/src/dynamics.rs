@@ -112,11 +112,10 @@ pub fn assemble(
         power += p;
     }
     for c in &model.cables {
-        let st = c.state(car);
-        let force = st.pull * st.tension;
-        let (fw, nw) = car.wrench_of(&c.attachment, &force);
+        let st = c.state(car)?;
+        let (fw, nw) = car.wrench_of(&c.attachment, &st.force);
         add_wrench(&mut f, 0, &fw, &nw);
-        power -= (st.tension - st.elastic) * st.rate;
+        power += st.damping_power;
     }
     let mut lengths = [0.0; 6];
     let mut rates = [0.0; 6];
@@ -317,7 +316,7 @@ pub fn evaluate(
     Ok(Evaluation { rate, leg_forces })
 }
 
-/// Kinetic and potential (gravity and cable) energy, J.
+/// Kinetic and potential (gravity, and the cables' strain and weight) energy, J.
 pub fn mechanical_energy(model: &Model, state: &State) -> Option<(f64, f64)> {
     let car = state.car.snapshot();
     let plat = state.platform.snapshot();
@@ -334,7 +333,7 @@ pub fn mechanical_energy(model: &Model, state: &State) -> Option<(f64, f64)> {
         }
     }
     for c in &model.cables {
-        potential += c.energy(&car);
+        potential += c.energy(&car)?;
     }
     Some((kinetic, potential))
 }

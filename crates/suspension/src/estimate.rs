@@ -4,6 +4,33 @@
 
 use crate::history::History;
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use stewart_multibody::euler::skew;
+
+/// The left Jacobian of SO(3), `J_l(φ) = I + (1 − cos θ)/θ² [φ]× + (θ − sin θ)/θ³ [φ]×²`
+/// (`θ = |φ|`): `d/dt Exp(φ) = [J_l(φ) φ̇]× Exp(φ)`, so a rotation `R₀ Exp(φ(t))` turns at
+/// the global angular velocity `R₀ J_l(φ) φ̇`.
+///
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// use stewart_suspension::estimate::left_jacobian;
+/// let (phi, rate) = (Vector3::new(0.4, -0.3, 0.2), Vector3::new(0.1, 0.5, -0.2));
+/// let h = 1e-6;
+/// let ahead = UnitQuaternion::from_scaled_axis(phi + rate * h);
+/// let behind = UnitQuaternion::from_scaled_axis(phi - rate * h);
+/// let omega = (ahead * behind.inverse()).scaled_axis() / (2.0 * h);
+/// assert!((omega - left_jacobian(&phi) * rate).norm() < 1e-9);
+/// ```
+pub fn left_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
+    let t2 = phi.norm_squared();
+    let (a, b) = if t2 < 1e-8 {
+        (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0)
+    } else {
+        let t = t2.sqrt();
+        ((1.0 - t.cos()) / t2, (t - t.sin()) / (t2 * t))
+    };
+    let k = skew(phi);
+    Matrix3::identity() + k * a + k * k * b
+}
 
 /// A base pose with its velocity.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,7 +117,9 @@ pub fn extrapolate(h: &History, window: usize, t: f64) -> Option<BaseEstimate> {
     Some(BaseEstimate {
         pose: Isometry3::from_parts(Translation3::new(value[0], value[1], value[2]), rot),
         velocity: Vector3::new(slope[0], slope[1], slope[2]),
-        omega: rot * Vector3::new(slope[3], slope[4], slope[5]),
+        omega: s0.pose.rotation
+            * (left_jacobian(&Vector3::new(value[3], value[4], value[5]))
+                * Vector3::new(slope[3], slope[4], slope[5])),
     })
 }
 
@@ -228,12 +257,12 @@ impl PoseFilter {
             )
         };
         let v: [(f64, f64); 6] = std::array::from_fn(at);
-        let rot =
-            self.reference * UnitQuaternion::from_scaled_axis(Vector3::new(v[3].0, v[4].0, v[5].0));
+        let phi = Vector3::new(v[3].0, v[4].0, v[5].0);
+        let rot = self.reference * UnitQuaternion::from_scaled_axis(phi);
         BaseEstimate {
             pose: Isometry3::from_parts(Translation3::new(v[0].0, v[1].0, v[2].0), rot),
             velocity: Vector3::new(v[0].1, v[1].1, v[2].1),
-            omega: self.reference * Vector3::new(v[3].1, v[4].1, v[5].1),
+            omega: self.reference * (left_jacobian(&phi) * Vector3::new(v[3].1, v[4].1, v[5].1)),
         }
     }
 }

@@ -52,6 +52,7 @@
 
 pub mod body;
 pub mod cable;
+pub mod catenary;
 pub mod dynamics;
 pub mod error;
 pub mod integrator;
@@ -66,6 +67,7 @@ pub mod wind;
 
 pub use error::SuspensionError;
 pub mod build;
+pub mod cable_design;
 pub mod config;
 pub mod controller;
 pub mod estimate;

@@ -5,7 +5,8 @@
 //! six coordinates remain: the car's displacement `δ = [δr; δθ']`. Its reduced velocity
 //! maps to all bodies by `ẋ = H δ̇` (the platform rides rigidly on the car), so that
 //! `M₆ = Hᵀ M H`, and the stiffness and damping are the central-difference derivatives
-//! of `−Hᵀ Q` with respect to `δ` and `δ̇` at an equilibrium. The modes solve
+//! of `−Hᵀ Q` with respect to `δ` and `δ̇` at an equilibrium (the damping's Richardson-
+//! extrapolated). The modes solve
 //! `K φ = ω² M₆ φ` (through the Cholesky factor of `M₆`); the modal damping ratio is
 //! `ζ = φᵀ C φ / (2 ω)` for mass-normalized `φ`.
 
@@ -98,17 +99,23 @@ pub fn modes(
     let mut c6 = M6::zeros();
     for j in 0..6 {
         let e = V6::from_fn(|i, _| if i == j { 1.0 } else { 0.0 });
-        let (dx, dv) = (1e-5, 1e-5);
+        let dx = 1e-5;
         let gp = generalized_force(model, car, plat, &(e * dx), &V6::zeros(), wind)
             .ok_or_else(|| fail("degenerate leg"))?;
         let gm = generalized_force(model, car, plat, &(-e * dx), &V6::zeros(), wind)
             .ok_or_else(|| fail("degenerate leg"))?;
         k6.set_column(j, &(-(gp - gm) / (2.0 * dx)));
-        let vp = generalized_force(model, car, plat, &V6::zeros(), &(e * dv), wind)
-            .ok_or_else(|| fail("degenerate leg"))?;
-        let vm = generalized_force(model, car, plat, &V6::zeros(), &(-e * dv), wind)
-            .ok_or_else(|| fail("degenerate leg"))?;
-        c6.set_column(j, &(-(vp - vm) / (2.0 * dv)));
+        // Central differences in the velocity, Richardson-extrapolated: the quadratic
+        // drag in calm air (|v|v) biases one difference by O(dv), the pair cancels it.
+        let difference = |dv: f64| -> Result<V6, SuspensionError> {
+            let vp = generalized_force(model, car, plat, &V6::zeros(), &(e * dv), wind)
+                .ok_or_else(|| fail("degenerate leg"))?;
+            let vm = generalized_force(model, car, plat, &V6::zeros(), &(-e * dv), wind)
+                .ok_or_else(|| fail("degenerate leg"))?;
+            Ok(-(vp - vm) / (2.0 * dv))
+        };
+        let dv = 1e-3;
+        c6.set_column(j, &(difference(dv)? * 2.0 - difference(2.0 * dv)?));
     }
     let k6 = (k6 + k6.transpose()) * 0.5;
     let l = m6

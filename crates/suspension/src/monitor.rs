@@ -53,7 +53,7 @@ impl RunMonitor {
     pub fn cables(&mut self, model: &Model, car: &Snapshot) -> f64 {
         let mut tmin = f64::INFINITY;
         for (c, taut) in model.cables.iter().zip(self.taut.iter_mut()) {
-            let tension = c.state(car).tension;
+            let tension = c.state(car).map_or(0.0, |s| s.tension);
             tmin = tmin.min(tension);
             let now_taut = tension > 0.0;
             if *taut && !now_taut {

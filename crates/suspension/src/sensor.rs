@@ -43,7 +43,8 @@ impl BaseSensor {
     ) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(1);
-        let capacity = (latency * rate).ceil() as usize + 4;
+        // Measurements in flight across the latency (capped: the queue grows if needed).
+        let capacity = (latency * rate).ceil().min(1e5) as usize + 4;
         BaseSensor {
             period: 1.0 / rate,
             latency,

@@ -151,3 +151,35 @@ fn weight_feedforward_matches_the_static_equilibrium() {
     // The legs hang the platform: every one pulls.
     assert!(f.iter().all(|x| *x < 0.0));
 }
+
+#[test]
+fn kalman_angular_velocity_is_the_derivative_of_its_predicted_orientation() {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    use stewart_suspension::estimate::PoseFilter;
+    // Measurements of a rotation far from the filter's reference (|φ| up to 0.6 rad)
+    // turning about an axis that is not along φ: without the exp-map Jacobian the
+    // angular velocity would be off by about |φ|/2.
+    let reference = Isometry3::identity();
+    let mut f = PoseFilter::new(&reference, 0.0, [1e-2, 1e-2], [1e-8, 1e-8]);
+    let truth = |t: f64| {
+        let phi = Vector3::new(0.3 + 0.2 * t, -0.2 * t, 0.1 + 0.3 * t * t);
+        Isometry3::from_parts(Translation3::new(0.0, 0.0, 0.0), UnitQuaternion::from_scaled_axis(phi))
+    };
+    for k in 1..=100 {
+        let t = k as f64 * 0.01;
+        f.update(t, &truth(t));
+    }
+    let t = 1.05;
+    let e = f.predict(t);
+    let h = 1e-5;
+    let ahead = f.predict(t + h).pose.rotation;
+    let behind = f.predict(t - h).pose.rotation;
+    let fd = (ahead * behind.inverse()).scaled_axis() / (2.0 * h);
+    println!("omega {:?} vs finite differences {:?}", e.omega, fd);
+    assert!(
+        (e.omega - fd).norm() < 1e-7 * fd.norm(),
+        "{} vs {}",
+        e.omega,
+        fd
+    );
+}

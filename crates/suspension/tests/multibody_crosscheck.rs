@@ -89,8 +89,8 @@ fn generic_multibody_dynamics_gives_the_same_accelerations() {
         }
     };
     for c in &model.cables {
-        let st = c.state(&cs);
-        let f = point_force(&mb(&cs), &c.attachment, &(st.pull * st.tension));
+        let st = c.state(&cs).unwrap();
+        let f = point_force(&mb(&cs), &c.attachment, &st.force);
         for d in 0..7 {
             applied[d] += f[d];
         }

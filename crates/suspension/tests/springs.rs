@@ -22,8 +22,10 @@ fn pair(point: Vector3<f64>, dir: Vector3<f64>, k: f64) -> [Cable; 2] {
             anchor,
             attachment: point,
             unstretched: length - pre,
-            stiffness: k,
+            ea: k * (length - pre),
+            weight: 0.0,
             damping: 0.0,
+            warm: None,
         }
     })
 }

@@ -3,16 +3,9 @@
 mod common;
 
 use nalgebra::Vector3;
+use stewart_suspension::body::BodyState;
 use stewart_suspension::cable::CableKind;
 use stewart_suspension::statics::{equilibrium, Hold};
-
-/// Sine of a cable's elevation at the design position (chord from attachment to anchor).
-fn chord(s: &stewart_suspension::config::Scenario, i: usize) -> (Vector3<f64>, f64) {
-    let c = &s.cables[i];
-    let p = Vector3::from(s.car.position) + Vector3::from(c.attachment);
-    let d = Vector3::from(c.anchor) - p;
-    (d / d.norm(), d.norm())
-}
 
 #[test]
 fn symmetric_layout_tensions_match_the_vertical_balance() {
@@ -24,25 +17,28 @@ fn symmetric_layout_tensions_match_the_vertical_balance() {
         "suspended mass {}",
         sys.model.total_mass()
     );
-    // 8 T sinθ = W + Σ T_st (−sinφ_st), every suspension cable at the same elevation.
+    // 8 V = W + Σ (−V_st): every suspension cable lifts the car by the same vertical end
+    // force V (its catenary's, with its own weight), the stabilizers pull it down.
+    let car = BodyState::at_rest(&sys.design.car).snapshot();
     let mut pull_down = 0.0;
-    let mut sin_up = Vec::new();
-    for (i, c) in s.cables.iter().enumerate() {
-        let (u, _) = chord(&s, i);
+    let mut lift = Vec::new();
+    for (i, c) in sys.model.cables.iter().enumerate() {
+        let f = c.state(&car).unwrap().elastic;
         match c.kind {
-            CableKind::Stabilizing => pull_down += c.pretension.unwrap() * (-u.z),
-            CableKind::Suspension => sin_up.push(u.z),
+            CableKind::Stabilizing => {
+                pull_down -= f.z;
+                let t = s.cables[i].pretension.unwrap();
+                assert!((f.norm() / t - 1.0).abs() < 1e-12, "stabilizer {i}: {} N", f.norm());
+            }
+            CableKind::Suspension => lift.push(f.z),
         }
     }
-    let expected = (weight + pull_down) / (sin_up.len() as f64 * sin_up[0]);
-    for (i, c) in s.cables.iter().enumerate() {
-        if c.kind == CableKind::Suspension {
-            let t = sys.design_tensions[i];
-            assert!(
-                (t / expected - 1.0).abs() < 1e-9,
-                "cable {i}: {t} N, hand calculation {expected} N"
-            );
-        }
+    let expected = (weight + pull_down) / lift.len() as f64;
+    for v in &lift {
+        assert!(
+            (v / expected - 1.0).abs() < 1e-9,
+            "vertical pull {v} N, hand calculation {expected} N"
+        );
     }
     // The cut cables hold the car exactly at its design position in still air.
     let d = sys.design.car.translation.vector - Vector3::from(s.car.position);
@@ -54,14 +50,16 @@ fn symmetric_layout_tensions_match_the_vertical_balance() {
 fn heavier_car_sags_by_the_hand_calculated_vertical_stiffness() {
     let s = common::reference();
     let sys = common::system(&s);
-    // k_z = Σ k_i sin²θ_i + (T_i / L_i) cos²θ_i for a purely vertical displacement of a
-    // symmetric layout (axial plus geometric stiffness of every cable).
-    let mut kz = 0.0;
-    for (i, c) in sys.model.cables.iter().enumerate() {
-        let (u, l) = chord(&s, i);
-        let t = sys.design_tensions[i];
-        kz += c.stiffness * u.z * u.z + t / l * (1.0 - u.z * u.z);
-    }
+    // k_z = Σ ∂V/∂h for a purely vertical displacement of a symmetric layout: the (h, h)
+    // entry of each catenary's end stiffness, the inverse of Irvine's flexibility (the
+    // horizontal changes cancel by symmetry).
+    let car = BodyState::at_rest(&sys.design.car).snapshot();
+    let kz: f64 = sys
+        .model
+        .cables
+        .iter()
+        .map(|c| c.warm_start_at(&car).unwrap().stiffness[(1, 1)])
+        .sum();
     let dm = 100.0;
     let mut model = sys.model.clone();
     model.car.mass += dm;

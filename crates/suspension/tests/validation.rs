@@ -62,3 +62,34 @@ fn impossible_layouts_are_explained() {
     s.cables[0].pretension = Some(1e5);
     assert!(message(&s).contains("must be left out for a suspension cable"));
 }
+
+#[test]
+fn runs_that_would_allocate_too_much_name_their_field() {
+    use stewart_suspension::config::ControllerKind;
+    use stewart_suspension::sim::{simulate, RunOptions};
+    let run = |s: &stewart_suspension::config::Scenario, duration: f64| {
+        let sys = build(s).expect("builds");
+        let opts = RunOptions {
+            controller: ControllerKind::PdPredict,
+            duration,
+            seed: 1,
+            settle: 0.0,
+        };
+        simulate(&sys, &opts, &mut |_| {})
+            .expect_err("must be rejected")
+            .to_string()
+    };
+    let mut s = common::reference();
+    s.wind.max_frequency_hz = 1e9;
+    let m = run(&s, 600.0);
+    assert!(m.starts_with("wind.max_frequency_hz = 1000000000 "), "{m}");
+    let mut s = common::reference();
+    s.sensor.latency_s = 1e12;
+    let m = run(&s, 600.0);
+    assert!(m.starts_with("sensor.latency_s = 1000000000000 must not exceed the run's duration (600 s)"), "{m}");
+    let mut s = common::reference();
+    s.control.rate_hz = 1e5;
+    s.simulation.output_rate_hz = 1e5;
+    let m = run(&s, 1e6);
+    assert!(m.starts_with("simulation.output_rate_hz = 100000 would record 1.000e11 rows"), "{m}");
+}
