@@ -168,7 +168,10 @@ pub fn cut(
             let m = member(c, &sites[i], g, x[i]).ok_or_else(|| {
                 layout(
                     format!("cables[{i}]"),
-                    format!("no hanging cable spans the design position with {:.1} N", x[i]),
+                    format!(
+                        "no hanging cable spans the design position with {:.1} N",
+                        x[i]
+                    ),
                 )
             })?;
             let w = wrench(&m.force, &sites[i].point);
@@ -240,7 +243,10 @@ pub fn cut(
     let mut tensions = Vec::with_capacity(specs.len());
     for (i, c) in specs.iter().enumerate() {
         let m = member(c, &sites[i], g, x[i]).ok_or_else(|| {
-            layout(format!("cables[{i}]"), "no hanging cable spans the design position".into())
+            layout(
+                format!("cables[{i}]"),
+                "no hanging cable spans the design position".into(),
+            )
         })?;
         let mut cable = Cable {
             kind: c.kind,

@@ -215,13 +215,7 @@ impl Catenary {
 /// assert!((g.horizontal / 2.3e5 - 1.0).abs() < 1e-12);
 /// assert!((g.vertical - f.vertical).abs() < 1e-6);
 /// ```
-pub fn hung(
-    ea: f64,
-    weight: f64,
-    l: f64,
-    h: f64,
-    horizontal: f64,
-) -> Option<(Catenary, EndForce)> {
+pub fn hung(ea: f64, weight: f64, l: f64, h: f64, horizontal: f64) -> Option<(Catenary, EndForce)> {
     if !(l > 0.0 && horizontal > 0.0 && weight > 0.0 && ea > 0.0) {
         return None;
     }
@@ -241,7 +235,10 @@ pub fn hung(
             horizontal / ea + horizontal / tb,
             (v + weight * l0) / ea + (v + weight * l0) / tb,
         );
-        (span - target, Matrix2::new(flex[(0, 1)], d_l0.x, flex[(1, 1)], d_l0.y))
+        (
+            span - target,
+            Matrix2::new(flex[(0, 1)], d_l0.x, flex[(1, 1)], d_l0.y),
+        )
     };
     let (mut res, mut jac) = eval(l0, v);
     for _ in 0..100 {

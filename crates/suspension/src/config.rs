@@ -111,10 +111,11 @@ pub struct CableSpec {
     pub attachment: [f64; 3],
     /// Elastic axial stiffness `EA` of the rope, N.
     pub ea: f64,
-    /// Mass per length for Ernst's sag correction of the stiffness, kg/m (0: none).
+    /// Mass per length, kg/m: the cable hangs as an elastic catenary under its weight
+    /// (0: a weightless straight spring).
     #[serde(default)]
     pub mass_per_length: f64,
-    /// Tension at the design position (stabilizing cables only), N.
+    /// Tension at the car at the design position (stabilizing cables only), N.
     pub pretension: Option<f64>,
 }
 

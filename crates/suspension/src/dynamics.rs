@@ -241,8 +241,9 @@ pub fn evaluate(
         Actuation::Forces(f) => *f,
         Actuation::Locked(_) => [0.0; 6],
     };
-    let a = assemble(model, &car, &plat, &commanded, wind)
-        .ok_or_else(|| fail("a leg reached a degenerate configuration"))?;
+    let a = assemble(model, &car, &plat, &commanded, wind).ok_or_else(|| {
+        fail("a leg reached a degenerate configuration or a cable has no catenary solution")
+    })?;
     let mut leg_forces = commanded;
     for (i, lf) in leg_forces.iter_mut().enumerate() {
         *lf += model

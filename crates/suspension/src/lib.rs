@@ -10,7 +10,7 @@
 //! * [`dynamics`]: forward dynamics of the 14 bodies (car, platform, six cylinders and
 //!   rods in Euler parameters, seed eq. 4 joints) with the legs block-eliminated
 //!   ([`leg`]); [`integrator`]: RK4 with projection; [`statics`], [`modal`].
-//! * [`cable`], [`wind`], [`sensor`], [`estimate`], [`controller`]: the environment, the
+//! * [`cable`] (elastic catenaries, [`catenary`], cut by [`cable_design`]), [`wind`], [`sensor`], [`estimate`], [`controller`]: the environment, the
 //!   sensing and the controllers `none`, `pd`, `pd-predict`, `kalman`.
 //! * [`sim::simulate`]: a run with its [`metrics::Summary`] and time series.
 //!

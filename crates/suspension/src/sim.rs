@@ -98,15 +98,15 @@ pub fn check_run_size(sys: &System, duration: f64) -> Result<(), SuspensionError
             &format!("must not exceed the run's duration ({duration} s)"),
         ));
     }
-    let out_every = (scn.control.rate_hz / scn.simulation.output_rate_hz).round().max(1.0);
+    let out_every = (scn.control.rate_hz / scn.simulation.output_rate_hz)
+        .round()
+        .max(1.0);
     let rows = (duration * scn.control.rate_hz).round() / out_every;
     if rows > MAX_RECORDS {
         return Err(invalid(
             "simulation.output_rate_hz",
             scn.simulation.output_rate_hz,
-            &format!(
-                "would record {rows:.3e} rows over {duration} s; at most {MAX_RECORDS:.0e}"
-            ),
+            &format!("would record {rows:.3e} rows over {duration} s; at most {MAX_RECORDS:.0e}"),
         ));
     }
     Ok(())

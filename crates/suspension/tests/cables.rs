@@ -88,7 +88,10 @@ fn catenary_potential_is_the_potential_of_its_end_force() {
     let d = 1e-4;
     let dl = (psi(l + d, h) - psi(l - d, h)) / (2.0 * d);
     let dh = (psi(l, h + d) - psi(l, h - d)) / (2.0 * d);
-    println!("dΨ/dl {dl:.4} vs H {:.4}, dΨ/dh {dh:.4} vs V {:.4}", f.horizontal, f.vertical);
+    println!(
+        "dΨ/dl {dl:.4} vs H {:.4}, dΨ/dh {dh:.4} vs V {:.4}",
+        f.horizontal, f.vertical
+    );
     assert!((dl / f.horizontal - 1.0).abs() < 1e-6);
     assert!((dh - f.vertical).abs() < 1e-6 * f.horizontal);
     // The flexibility against central differences of the span.
@@ -145,7 +148,11 @@ fn design_cables_reach_their_anchors_and_hold_the_car() {
         let (hh, v) = (st.elastic.dot(&e), st.elastic.z);
         let (x, z) = integrate(c, hh, v);
         let miss = (x - d.xy().norm()).hypot(z - d.z);
-        assert!(miss < 1e-8, "{:?} cable misses its anchor by {miss:e} m", c.kind);
+        assert!(
+            miss < 1e-8,
+            "{:?} cable misses its anchor by {miss:e} m",
+            c.kind
+        );
         force += st.elastic;
         moment += (p - sys.design.car.translation.vector).cross(&st.elastic);
     }

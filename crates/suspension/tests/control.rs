@@ -163,7 +163,10 @@ fn kalman_angular_velocity_is_the_derivative_of_its_predicted_orientation() {
     let mut f = PoseFilter::new(&reference, 0.0, [1e-2, 1e-2], [1e-8, 1e-8]);
     let truth = |t: f64| {
         let phi = Vector3::new(0.3 + 0.2 * t, -0.2 * t, 0.1 + 0.3 * t * t);
-        Isometry3::from_parts(Translation3::new(0.0, 0.0, 0.0), UnitQuaternion::from_scaled_axis(phi))
+        Isometry3::from_parts(
+            Translation3::new(0.0, 0.0, 0.0),
+            UnitQuaternion::from_scaled_axis(phi),
+        )
     };
     for k in 1..=100 {
         let t = k as f64 * 0.01;

@@ -28,7 +28,11 @@ fn symmetric_layout_tensions_match_the_vertical_balance() {
             CableKind::Stabilizing => {
                 pull_down -= f.z;
                 let t = s.cables[i].pretension.unwrap();
-                assert!((f.norm() / t - 1.0).abs() < 1e-12, "stabilizer {i}: {} N", f.norm());
+                assert!(
+                    (f.norm() / t - 1.0).abs() < 1e-12,
+                    "stabilizer {i}: {} N",
+                    f.norm()
+                );
             }
             CableKind::Suspension => lift.push(f.z),
         }
@@ -60,7 +64,7 @@ fn heavier_car_sags_by_the_hand_calculated_vertical_stiffness() {
         .iter()
         .map(|c| c.warm_start_at(&car).unwrap().stiffness[(1, 1)])
         .sum();
-    let dm = 100.0;
+    let dm = 10.0;
     let mut model = sys.model.clone();
     model.car.mass += dm;
     let eq = equilibrium(
@@ -75,7 +79,7 @@ fn heavier_car_sags_by_the_hand_calculated_vertical_stiffness() {
     let expected = dm * s.environment.gravity / kz;
     println!("sag {sag:.6e} m, hand calculation {expected:.6e} m");
     assert!(
-        (sag / expected - 1.0).abs() < 1e-2,
+        (sag / expected - 1.0).abs() < 1e-3,
         "sag {sag} m, expected {expected} m"
     );
     let drift = (eq.car.translation.vector.xy() - sys.design.car.translation.vector.xy()).norm();

@@ -86,10 +86,18 @@ fn runs_that_would_allocate_too_much_name_their_field() {
     let mut s = common::reference();
     s.sensor.latency_s = 1e12;
     let m = run(&s, 600.0);
-    assert!(m.starts_with("sensor.latency_s = 1000000000000 must not exceed the run's duration (600 s)"), "{m}");
+    assert!(
+        m.starts_with(
+            "sensor.latency_s = 1000000000000 must not exceed the run's duration (600 s)"
+        ),
+        "{m}"
+    );
     let mut s = common::reference();
     s.control.rate_hz = 1e5;
     s.simulation.output_rate_hz = 1e5;
     let m = run(&s, 1e6);
-    assert!(m.starts_with("simulation.output_rate_hz = 100000 would record 1.000e11 rows"), "{m}");
+    assert!(
+        m.starts_with("simulation.output_rate_hz = 100000 would record 1.000e11 rows"),
+        "{m}"
+    );
 }
