@@ -181,7 +181,7 @@ fn bad_input_is_one_clear_line_with_exit_2() {
     let bad = dir.path().join("bad.toml");
     fs::write(
         &bad,
-        builtin.replace("mean_speed = 11.5", "mean_speed = -3"),
+        builtin.replace("mean_speed = 20.0", "mean_speed = -3"),
     )
     .unwrap();
     one_line_error(
@@ -201,10 +201,41 @@ fn bad_input_is_one_clear_line_with_exit_2() {
         "unknown field `turbulence_intensty`",
     );
     let slack = dir.path().join("layout.toml");
-    fs::write(&slack, builtin.replace("280.0]", "100.0]")).unwrap();
+    fs::write(&slack, builtin.replace("330.0]", "100.0]")).unwrap();
     one_line_error(
         &["suspension", "--scenario", slack.to_str().unwrap()],
         2,
         "a cable can only pull",
     );
+}
+
+#[test]
+fn runs_too_large_to_allocate_are_refused_with_exit_2() {
+    let builtin = include_str!("../../../scenarios/fast-feed.toml");
+    let cases = [
+        (
+            builtin.replace("max_frequency_hz = 2.0", "max_frequency_hz = 1e9"),
+            vec![],
+            "wind.max_frequency_hz = 1000000000 would need",
+        ),
+        (
+            builtin.replace("latency_s = 0.03", "latency_s = 1e12"),
+            vec![],
+            "sensor.latency_s = 1000000000000 must not exceed the run's duration",
+        ),
+        (
+            builtin
+                .replace("rate_hz = 200.0", "rate_hz = 1e5")
+                .replace("output_rate_hz = 20.0", "output_rate_hz = 1e5"),
+            vec!["--duration", "1e6"],
+            "simulation.output_rate_hz = 100000 would record",
+        ),
+    ];
+    for (text, extra, needle) in cases {
+        assert_ne!(text, builtin, "{needle}: the replacement must apply");
+        let file = common::toml_file(&text);
+        let mut args = vec!["suspension", "--scenario", file.path().to_str().unwrap()];
+        args.extend(extra);
+        one_line_error(&args, 2, needle);
+    }
 }
