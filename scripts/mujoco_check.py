@@ -30,9 +30,11 @@ import mujoco
 import numpy as np
 
 # ---- Bounds -----------------------------------------------------------------------
-# Kinematics (issue 5): settled pose of ring 2 against ours.
-KIN_POSITION_M = 1e-4
-KIN_ROTATION_RAD = 1e-3
+# Kinematics: settled pose of ring 2 against ours. Both sides solve the same closed
+# loops to rounding (deviations about 1e-11), so the bound is 1e-9: a joint misplaced by a
+# micrometre in the export fails it (the looser 1e-4 m / 1e-3 rad would not).
+KIN_POSITION_M = 1e-9
+KIN_ROTATION_RAD = 1e-9
 # Accelerations from mj_forward, relative to the part of the ring's acceleration that the
 # constraints produce (|qacc - qacc_smooth|). MuJoCo's loop closures are soft: with
 # impedance d the constraint forces are regularized by R = (1 - d)/d diag(A), which

@@ -10,7 +10,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ClimbError {
     /// A numeric parameter outside its allowed range (or not finite).
-    #[error("{field} = {value} {requirement}")]
+    #[error("{field} = {} {requirement}", stewart_kinematics::fmt::number(*value))]
     InvalidParameter {
         /// Dotted field name, e.g. `sensors.noise_sigma`.
         field: String,

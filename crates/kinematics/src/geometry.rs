@@ -30,6 +30,13 @@ impl LegLimits {
                 why: format!("must be a finite number > min_length = {min}"),
             });
         }
+        if max > MAX_SIZE {
+            return Err(GeometryError::Invalid {
+                field: "actuators.max_length".into(),
+                value: max,
+                why: format!("must be at most {MAX_SIZE:e} m"),
+            });
+        }
         Ok(LegLimits { min, max })
     }
 
@@ -48,7 +55,7 @@ impl LegLimits {
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum GeometryError {
     /// A value out of its range.
-    #[error("{field} = {value} {why}")]
+    #[error("{field} = {} {why}", crate::fmt::number(*value))]
     Invalid {
         /// Field name, e.g. `joints.base[2][1]`.
         field: String,
@@ -106,6 +113,10 @@ pub struct Geometry {
 /// Joints closer than this are taken as coincident, m.
 const MIN_JOINT_SPACING: f64 = 1e-9;
 
+/// Largest joint coordinate, ring radius or actuator length accepted, m (1000 km): far
+/// beyond any platform, and far from the floating-point overflow of squared distances.
+pub const MAX_SIZE: f64 = 1e6;
+
 impl Geometry {
     /// A geometry from explicit joint positions: `base[i]` is `a_i` in the ring-1 frame,
     /// `platform[i]` is `b_i` in the ring-2 frame.
@@ -145,13 +156,13 @@ impl Geometry {
     /// Two regular hexagonal rings, see [`HexRings`].
     pub fn hexagonal(rings: &HexRings, limits: Option<LegLimits>) -> Result<Self, GeometryError> {
         let positive = |field: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
+            if v.is_finite() && v > 0.0 && v <= MAX_SIZE {
                 Ok(())
             } else {
                 Err(GeometryError::Invalid {
                     field: field.into(),
                     value: v,
-                    why: "must be a finite number > 0".into(),
+                    why: format!("must be a finite number in (0, {MAX_SIZE:e}] m"),
                 })
             }
         };
@@ -292,11 +303,11 @@ impl Geometry {
 fn check_ring(points: &[Vector3<f64>; 6], field: &str) -> Result<(), GeometryError> {
     for (i, p) in points.iter().enumerate() {
         for (k, v) in p.iter().enumerate() {
-            if !v.is_finite() {
+            if !(v.is_finite() && v.abs() <= MAX_SIZE) {
                 return Err(GeometryError::Invalid {
                     field: format!("{field}[{i}][{k}]"),
                     value: *v,
-                    why: "must be a finite number".into(),
+                    why: format!("must be a finite number of at most {MAX_SIZE:e} m in size"),
                 });
             }
         }

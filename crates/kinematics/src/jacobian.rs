@@ -4,8 +4,9 @@ use crate::{leg_vectors, Geometry};
 use nalgebra::{Isometry3, Matrix6};
 
 /// Condition number above which a pose counts as near-singular in
-/// [`is_near_singular`]: the dimensionless Jacobian of [`conditioning`] then amplifies a
-/// leg-length error a thousandfold in the pose.
+/// [`is_near_singular`]: the relative error of the pose (in the dimensionless units of
+/// [`conditioning`]) may then be up to a thousand times the relative error of the leg
+/// lengths.
 pub const DEFAULT_SINGULAR_CONDITION: f64 = 1.0e3;
 
 /// The leg Jacobian: `δC = J [δt; δθ]`, with `δt` the change of ring 2's position and `δθ`

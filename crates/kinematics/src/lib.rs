@@ -31,6 +31,7 @@
 pub mod assembly;
 mod builtin;
 pub mod fk;
+pub mod fmt;
 mod geometry;
 mod ik;
 mod jacobian;
@@ -38,7 +39,7 @@ pub mod pose;
 pub mod sample;
 
 pub use builtin::builtin_cpr;
-pub use geometry::{Geometry, GeometryError, HexRings, LegLimits};
+pub use geometry::{Geometry, GeometryError, HexRings, LegLimits, MAX_SIZE};
 pub use ik::{joint_angles, leg_lengths, leg_vectors, within_limits, JointAngles};
 pub use jacobian::{
     condition_number, conditioning, is_near_singular, jacobian, Conditioning,

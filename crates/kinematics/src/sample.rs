@@ -35,7 +35,8 @@ impl PoseBox {
 }
 
 /// A uniformly drawn pose of `bx` whose leg lengths respect the geometry's limits
-/// (rejection sampling; `None` after 1000 draws outside the limits).
+/// (rejection sampling; `None` after 1000 draws outside the limits, or when a half-width
+/// of `bx` is negative or not finite).
 ///
 /// ```
 /// use rand::SeedableRng;
@@ -50,6 +51,10 @@ pub fn workspace_pose<R: Rng + ?Sized>(
     bx: &PoseBox,
     rng: &mut R,
 ) -> Option<Isometry3<f64>> {
+    let widths = [bx.position, bx.height, bx.tilt_deg, bx.twist_deg];
+    if !widths.iter().all(|w| w.is_finite() && *w >= 0.0) {
+        return None;
+    }
     let z0 = g.home_pose().translation.vector.z;
     let mut sym = |h: f64| {
         if h > 0.0 {
@@ -90,4 +95,30 @@ pub fn nudged(p: &Isometry3<f64>, position: f64, angle: f64) -> Isometry3<f64> {
     q.rotation =
         nalgebra::UnitQuaternion::from_scaled_axis(nalgebra::Vector3::y() * angle) * q.rotation;
     q
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn boxes_that_are_no_boxes_give_none() {
+        let g = crate::builtin_cpr();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+        let good = PoseBox::for_geometry(&g);
+        for bad in [f64::INFINITY, f64::NAN, -1.0] {
+            for k in 0..4 {
+                let mut bx = good;
+                *[
+                    &mut bx.position,
+                    &mut bx.height,
+                    &mut bx.tilt_deg,
+                    &mut bx.twist_deg,
+                ][k] = bad;
+                assert_eq!(workspace_pose(&g, &bx, &mut rng), None, "{k}: {bad}");
+            }
+        }
+        assert!(workspace_pose(&g, &good, &mut rng).is_some());
+    }
 }

@@ -85,3 +85,43 @@ fn constraint_fk_rejects_bad_lengths() {
     l[2] = 4.0;
     assert!(fk::constraints(&g, &l, &g.home_pose(), &opts).is_err());
 }
+
+/// A robot 20 km across: no residual can reach 1e-12 m (rounding alone is ~1e-12 m there),
+/// so both formulations stop at the rounding floor `8 ε` × the largest length and agree on
+/// the pose to rounding; the built-in robot keeps the requested 1e-12 m.
+#[test]
+fn both_formulations_converge_at_the_rounding_floor_of_a_huge_robot() {
+    let scale = 2.0e4;
+    let g = Geometry::hexagonal(
+        &HexRings {
+            base_radius: 0.5 * scale,
+            platform_radius: 0.5 * scale,
+            base_half_angle_deg: 15.0,
+            platform_half_angle_deg: 15.0,
+        },
+        None,
+    )
+    .unwrap();
+    let small = from_xyz_rpy_deg([0.05, -0.02, 0.65, 4.0, -3.0, 8.0]);
+    let truth = nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::from(small.translation.vector * scale),
+        small.rotation,
+    );
+    let l = leg_lengths(&g, &truth);
+    let floor = 8.0 * f64::EPSILON * l.iter().cloned().fold(0.0, f64::max).max(0.5 * scale);
+    let opts = fk::NewtonOptions::default();
+    let guess = stewart_kinematics::sample::nudged(&truth, 1e-3 * scale, 1e-3);
+    let n = fk::newton(&g, &l, &guess, &opts).unwrap();
+    let c = fk::constraints(&g, &l, &guess, &opts).unwrap();
+    for s in [&n, &c] {
+        assert!(s.residual <= floor, "{} > {floor}", s.residual);
+        assert!((s.pose.translation.vector - truth.translation.vector).norm() < 1e3 * floor);
+        assert!(s.pose.rotation.angle_to(&truth.rotation) < 1e-10);
+    }
+    assert!(floor > 1e-12);
+    // The built-in robot: the requested tolerance, far above its rounding floor.
+    let g = builtin_cpr();
+    let l = leg_lengths(&g, &small);
+    let s = fk::constraints(&g, &l, &g.home_pose(), &opts).unwrap();
+    assert!(s.residual <= 1e-12);
+}

@@ -187,6 +187,24 @@ fn rpy_text_form_is_rz_ry_rx() {
     assert!((back[3] - 10.0).abs() < 1e-12 && (back[4] - 20.0).abs() < 1e-12);
 }
 
+/// Coordinates and lengths beyond 1000 km are refused with their field, in plain numbers.
+#[test]
+fn absurd_sizes_are_refused_with_their_field() {
+    let g = symmetric();
+    let mut base = *g.base();
+    base[0].x = 1e300;
+    let e = Geometry::new(base, *g.platform(), None).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "joints.base[0][0] = 1e300 must be a finite number of at most 1e6 m in size"
+    );
+    let e = LegLimits::new(0.5, 1e308).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "actuators.max_length = 1e308 must be at most 1e6 m"
+    );
+}
+
 #[test]
 fn geometry_validation_names_the_field() {
     let good = *builtin_cpr().base();

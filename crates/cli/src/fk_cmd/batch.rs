@@ -96,8 +96,9 @@ impl<'a> Rows<'a> {
                 .map_err(|_| self.error(format!("column {}: {c:?} is not a number", k + 1)))?;
             if !x.is_finite() || (k < 6 && x <= 0.0) {
                 return Err(self.error(format!(
-                    "column {}: {x:?} must be a finite number{}",
+                    "column {}: {} must be a finite number{}",
                     k + 1,
+                    stewart_kinematics::fmt::number(x),
                     if k < 6 { " > 0" } else { "" }
                 )));
             }

@@ -7,6 +7,7 @@ use crate::geometry_file::{load_geometry, parse_numbers};
 use crate::output::json_string;
 use serde::Serialize;
 use std::path::PathBuf;
+use stewart_kinematics::fmt::number;
 use stewart_kinematics::{assembly, conditioning, fk, pose, Geometry, Isometry3};
 
 /// Forward-kinematics formulation.
@@ -56,8 +57,9 @@ fn check_limits(g: &Geometry, lengths: &[f64; 6]) -> Result<(), String> {
     if let Some(lim) = g.limits() {
         if let Some((i, l)) = lengths.iter().enumerate().find(|(_, l)| !lim.contains(**l)) {
             return Err(format!(
-                "l{} = {l} m is outside the actuator limits [{}, {}] m",
+                "l{} = {} m is outside the actuator limits [{}, {}] m",
                 i + 1,
+                number(*l),
                 lim.min,
                 lim.max
             ));
@@ -126,8 +128,9 @@ pub fn run(args: &FkArgs) -> CliResult {
     let lengths = parse_numbers::<6>(text, "--lengths", "l1,...,l6")?;
     if let Some((i, l)) = lengths.iter().enumerate().find(|(_, l)| **l <= 0.0) {
         return Err(CliError::input(format!(
-            "--lengths: l{} = {l} must be > 0",
-            i + 1
+            "--lengths: l{} = {} must be > 0",
+            i + 1,
+            number(*l)
         )));
     }
     check_limits(&g, &lengths).map_err(|e| CliError::input(format!("--lengths: {e}")))?;

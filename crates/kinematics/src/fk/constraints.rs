@@ -27,13 +27,18 @@ use stewart_multibody::MultibodyError;
 #[derive(Clone, Debug)]
 pub struct ConstraintFk {
     model: CprModel,
+    /// The largest joint coordinate, m (for the residual's rounding floor).
+    joint_scale: f64,
 }
 
 impl ConstraintFk {
     /// The 7-body model of `g`.
     pub fn new(g: &Geometry) -> Result<Self, FkError> {
         let model = CprModel::new(g.base(), g.platform()).map_err(FkError::from_multibody)?;
-        Ok(ConstraintFk { model })
+        Ok(ConstraintFk {
+            model,
+            joint_scale: super::joint_scale(g),
+        })
     }
 
     /// The underlying multibody model (φ, φ_q, singularity measures).
@@ -67,7 +72,7 @@ impl ConstraintFk {
         super::check_lengths(lengths)?;
         let o = CprOptions {
             max_iterations: opts.max_iterations,
-            tolerance: opts.tolerance,
+            tolerance: super::effective_tolerance(self.joint_scale, opts.tolerance, lengths),
         };
         self.model
             .solve(lengths, guess, &o)

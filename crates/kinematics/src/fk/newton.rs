@@ -9,7 +9,9 @@ use thiserror::Error;
 /// Stopping rules of [`newton`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NewtonOptions {
-    /// Converged when every leg-length residual `|C_i − l_i|` is at most this, m.
+    /// Converged when every leg-length residual `|C_i − l_i|` is at most this, m (or at
+    /// most the residual's rounding floor, `8 ε` times the largest length or joint
+    /// coordinate, when that is larger).
     pub tolerance: f64,
     /// Iterations allowed before giving up.
     pub max_iterations: usize,
@@ -39,7 +41,7 @@ pub struct FkSolution {
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum FkError {
     /// A requested leg length is not a finite positive number.
-    #[error("leg length l{} = {value} must be a finite number > 0", index + 1)]
+    #[error("leg length l{} = {} must be a finite number > 0", index + 1, crate::fmt::number(*value))]
     InvalidLength {
         /// Leg index, 0-based.
         index: usize,
@@ -214,6 +216,7 @@ pub fn newton(
     opts: &NewtonOptions,
 ) -> Result<FkSolution, FkError> {
     super::check_lengths(lengths)?;
+    let tolerance = super::effective_tolerance(super::joint_scale(g), opts.tolerance, lengths);
     let mut t = guess.translation.vector;
     if !(t.iter().all(|v| v.is_finite()) && guess.rotation.coords.iter().all(|v| v.is_finite())) {
         return Err(FkError::InvalidGuess);
@@ -226,7 +229,7 @@ pub fn newton(
     cur.evaluate(g, lengths, &t, &q);
     for it in 0..=opts.max_iterations {
         let residual = cur.residual();
-        if residual <= opts.tolerance {
+        if residual <= tolerance {
             return Ok(FkSolution {
                 pose: Isometry3::from_parts(
                     Translation3::from(t),

@@ -182,8 +182,20 @@ impl CprModel {
                 .iter()
                 .map(|l| l.own.amax().max(l.driver.abs()))
                 .fold(ring_norm.abs(), f64::max);
+            // Converged when φ holds and so do the leg lengths themselves (the driver rows
+            // hold them only through the leg bodies' coordinates).
             if residual <= options.tolerance {
-                return self.finish(q, lengths, iteration, residual);
+                let s = self.finish(q, lengths, iteration, residual)?;
+                if s.length_residual <= options.tolerance || iteration >= options.max_iterations {
+                    return if s.length_residual <= options.tolerance {
+                        Ok(s)
+                    } else {
+                        Err(MultibodyError::NotConverged {
+                            iterations: iteration,
+                            residual: s.length_residual,
+                        })
+                    };
+                }
             }
             if iteration >= options.max_iterations || !residual.is_finite() || residual > 1e6 {
                 return Err(MultibodyError::NotConverged {
