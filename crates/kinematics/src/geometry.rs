@@ -108,6 +108,8 @@ pub struct Geometry {
     base: [Vector3<f64>; 6],
     platform: [Vector3<f64>; 6],
     limits: Option<LegLimits>,
+    /// The largest joint coordinate magnitude, m.
+    size: f64,
 }
 
 /// Joints closer than this are taken as coincident, m.
@@ -130,10 +132,16 @@ impl Geometry {
     ) -> Result<Self, GeometryError> {
         check_ring(&base, "joints.base")?;
         check_ring(&platform, "joints.platform")?;
+        let size = base
+            .iter()
+            .chain(&platform)
+            .map(|p| p.amax())
+            .fold(0.0, f64::max);
         let g = Geometry {
             base,
             platform,
             limits,
+            size,
         };
         if let Some(l) = limits {
             LegLimits::new(l.min, l.max)?;
@@ -219,6 +227,13 @@ impl Geometry {
     /// The same joints with other limits.
     pub fn with_limits(&self, limits: Option<LegLimits>) -> Result<Self, GeometryError> {
         Geometry::new(self.base, self.platform, limits)
+    }
+
+    /// The largest magnitude of a joint coordinate, m: the scale of the rounding errors of
+    /// the leg vectors.
+    #[inline]
+    pub fn size(&self) -> f64 {
+        self.size
     }
 
     /// Mean distance of ring 2's joints from its origin: the length that makes rotations

@@ -37,7 +37,7 @@ impl ConstraintFk {
         let model = CprModel::new(g.base(), g.platform()).map_err(FkError::from_multibody)?;
         Ok(ConstraintFk {
             model,
-            joint_scale: super::joint_scale(g),
+            joint_scale: g.size(),
         })
     }
 

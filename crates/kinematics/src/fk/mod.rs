@@ -18,21 +18,11 @@ pub use newton::{newton, FkError, FkSolution, NewtonOptions};
 
 /// The tolerance actually applied to a leg-length residual: the requested one, or the
 /// rounding floor of the residual, `8 ε` times the largest length or joint coordinate
-/// involved (`joint_scale`, see [`joint_scale`]), if that is larger. It is for robots
+/// involved (`joint_scale`, [`crate::Geometry::size`]), if that is larger. It is for robots
 /// kilometres in size: no pose of theirs can be computed to 1e-12 m.
 pub(crate) fn effective_tolerance(joint_scale: f64, tolerance: f64, lengths: &[f64; 6]) -> f64 {
     let scale = lengths.iter().copied().fold(joint_scale, f64::max);
     tolerance.max(8.0 * f64::EPSILON * scale)
-}
-
-/// The largest joint coordinate of a geometry, m.
-#[inline]
-pub(crate) fn joint_scale(g: &crate::Geometry) -> f64 {
-    g.base()
-        .iter()
-        .chain(g.platform())
-        .map(|p| p.amax())
-        .fold(0.0, f64::max)
 }
 
 pub(crate) fn check_lengths(lengths: &[f64; 6]) -> Result<(), FkError> {

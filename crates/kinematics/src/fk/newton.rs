@@ -216,7 +216,7 @@ pub fn newton(
     opts: &NewtonOptions,
 ) -> Result<FkSolution, FkError> {
     super::check_lengths(lengths)?;
-    let tolerance = super::effective_tolerance(super::joint_scale(g), opts.tolerance, lengths);
+    let tolerance = super::effective_tolerance(g.size(), opts.tolerance, lengths);
     let mut t = guess.translation.vector;
     if !(t.iter().all(|v| v.is_finite()) && guess.rotation.coords.iter().all(|v| v.is_finite())) {
         return Err(FkError::InvalidGuess);
