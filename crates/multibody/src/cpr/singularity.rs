@@ -13,6 +13,12 @@ use super::schur::{eliminate_leg, leg_determinant};
 /// ±0.2 rad, ring 2 at 0.5 m) it is 29 at home, 4.6·10² at 4° of yaw from the 90°
 /// singularity, 3.1·10³ at 0.6° and 3.3·10⁴ at 1 mrad; with both rings in one plane it is
 /// 2.6·10³ at 1 mm above it. 10⁴ thus flags about 3 mrad from that singularity.
+///
+/// `φ_q` mixes rows in metres (joint coincidences, drivers) with dimensionless ones (Euler
+/// normalizations, perpendicularity) and columns in metres with Euler-parameter columns,
+/// so its condition number depends on the unit of length: the threshold is calibrated for
+/// robots of metre size, in metres. The leg Jacobian's measure in `stewart-kinematics`
+/// (`conditioning`) is the dimensionless one.
 pub const SINGULAR_CONDITION: f64 = 1e4;
 
 /// How close a configuration is to a singularity of `φ_q`.
