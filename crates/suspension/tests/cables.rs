@@ -179,3 +179,62 @@ fn lowest_mode_has_the_scenarios_damping_ratio() {
         sys.modes.damping[0]
     );
 }
+
+#[test]
+fn slack_and_steep_catenaries_solve_from_a_cold_start() {
+    // From nearly taut to three times the chord, rising, level and falling, short spans.
+    let mut worst = 0.0f64;
+    for (l, h) in [
+        (300.0, 180.0),
+        (300.0, 0.0),
+        (150.0, -150.0),
+        (5.0, 200.0),
+        (200.0, -20.0),
+    ] {
+        let chord = f64::hypot(l, h);
+        for ratio in [0.999, 1.0, 1.001, 1.05, 1.5, 3.0] {
+            for (ea, weight) in [(1e8, 294.3), (2.4e7, 12.8), (4e8, 1e-3)] {
+                let cat = Catenary {
+                    unstretched: chord * ratio,
+                    ea,
+                    weight,
+                };
+                let f = cat
+                    .solve(l, h, None)
+                    .unwrap_or_else(|| panic!("l {l}, h {h}, L0/chord {ratio}, w {weight}"));
+                let (span, _) = cat.span(f.horizontal, f.vertical);
+                let miss = (span - nalgebra::Vector2::new(l, h)).norm();
+                worst = worst.max(miss / chord);
+                assert!(f.horizontal > 0.0);
+            }
+        }
+    }
+    println!("worst span residual {worst:.2e} of the chord");
+    assert!(worst < 1e-12, "{worst:e}");
+}
+
+#[test]
+fn flat_catenary_stiffness_is_ernsts_at_small_sag() {
+    // Ernst: k = (EA/l) / (1 + (wl)² EA / (12 T³)) for a level span of small sag (the
+    // inextensible parabola's dl/dH = w²l³/(12H³) in series with l/EA); the elastic
+    // catenary differs by the sag's and the strain's higher orders (sag/span 1/50, 1/160).
+    let (l, ea, w): (f64, f64, f64) = (300.0, 1e8, 50.0);
+    for horizontal in [1e5, 3e5] {
+        // Unstretched length for about this H: the span shortened by the stretch, plus
+        // the parabola's excess arc w²l³/(24H²).
+        let cat = Catenary {
+            unstretched: l / (1.0 + horizontal / ea) + l * (w * l / horizontal).powi(2) / 24.0,
+            ea,
+            weight: w,
+        };
+        let f = cat.solve(l, 0.0, None).unwrap();
+        let k = f.flexibility.try_inverse().unwrap()[(0, 0)];
+        let ernst =
+            stewart_suspension::cable::ernst_stiffness(ea, w / 9.81, 9.81, l, f.horizontal) / l;
+        println!(
+            "H {:.0} N: catenary {k:.1} N/m, Ernst {ernst:.1} N/m",
+            f.horizontal
+        );
+        assert!((k / ernst - 1.0).abs() < 1e-2, "{k} vs {ernst}");
+    }
+}
