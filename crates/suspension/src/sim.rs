@@ -68,9 +68,9 @@ pub struct Run {
 }
 
 /// Most wind samples a run may synthesize (24 bytes each).
-pub const MAX_WIND_SAMPLES: f64 = 1e7;
+pub const MAX_WIND_SAMPLES: f64 = 4e6;
 /// Most time-series rows a run may record.
-pub const MAX_RECORDS: f64 = 2e6;
+pub const MAX_RECORDS: f64 = 1e6;
 
 /// Checks that a run of `duration` seconds stays within what it may allocate: the wind
 /// samples, the measurements in flight across the latency, the recorded rows. The error
@@ -79,24 +79,6 @@ pub fn check_run_size(sys: &System, duration: f64) -> Result<(), SuspensionError
     let scn = &sys.scenario;
     if !(duration.is_finite() && duration > 0.0) {
         return Err(invalid("duration", duration, "must be a finite number > 0"));
-    }
-    let w = &scn.wind;
-    let samples = (duration + 1.0) * 4.0 * w.max_frequency_hz;
-    if w.mean_speed > 0.0 && samples > MAX_WIND_SAMPLES {
-        return Err(invalid(
-            "wind.max_frequency_hz",
-            w.max_frequency_hz,
-            &format!(
-                "would need {samples:.3e} wind samples over {duration} s; at most {MAX_WIND_SAMPLES:.0e} (4 per period of the highest frequency)"
-            ),
-        ));
-    }
-    if scn.sensor.latency_s > duration {
-        return Err(invalid(
-            "sensor.latency_s",
-            scn.sensor.latency_s,
-            &format!("must not exceed the run's duration ({duration} s)"),
-        ));
     }
     let out_every = (scn.control.rate_hz / scn.simulation.output_rate_hz)
         .round()
@@ -107,6 +89,24 @@ pub fn check_run_size(sys: &System, duration: f64) -> Result<(), SuspensionError
             "simulation.output_rate_hz",
             scn.simulation.output_rate_hz,
             &format!("would record {rows:.3e} rows over {duration} s; at most {MAX_RECORDS:.0e}"),
+        ));
+    }
+    if scn.sensor.latency_s > duration {
+        return Err(invalid(
+            "sensor.latency_s",
+            scn.sensor.latency_s,
+            &format!("must not exceed the run's duration ({duration} s)"),
+        ));
+    }
+    let w = &scn.wind;
+    let samples = (duration + 1.0) * 4.0 * w.max_frequency_hz;
+    if w.mean_speed > 0.0 && samples > MAX_WIND_SAMPLES {
+        return Err(invalid(
+            "wind.max_frequency_hz",
+            w.max_frequency_hz,
+            &format!(
+                "would need {samples:.3e} wind samples over {duration} s; at most {MAX_WIND_SAMPLES:.0e} (4 per period of the highest frequency)"
+            ),
         ));
     }
     Ok(())
