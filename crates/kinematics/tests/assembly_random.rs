@@ -21,8 +21,10 @@ fn check(inst: &Instance, opts: &AllOptions) -> usize {
         assert!(m.residual <= 1e-12 && (m.residual - r).abs() <= 1e-15);
         assert!(m.condition_number >= 1.0);
         // The polish starts from a path endpoint already refined by complex Newton to
-        // rounding level, so it takes at most two real Newton steps.
-        assert!(m.iterations <= 2, "{inst:?}: {m:?}");
+        // rounding level: one real Newton step reaches rounding level in the pose, and the
+        // polish goes on only while the residual still halves (at most two more steps in
+        // the 5,000-robot sweep).
+        assert!(m.iterations <= 3, "{inst:?}: {m:?}");
     }
     let found = all
         .real

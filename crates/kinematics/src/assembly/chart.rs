@@ -72,10 +72,17 @@ impl Chart {
     /// Residual and Jacobian with respect to the patch coordinates.
     #[inline(always)]
     pub fn evaluate(&self, p: &Params, x: &Vec7) -> (Vec7, Jacobian) {
+        let mut jac = [[ZERO; UNKNOWNS]; UNKNOWNS];
+        let f = self.evaluate_into(p, x, &mut jac);
+        (f, jac)
+    }
+
+    /// [`Chart::evaluate`] writing the Jacobian into `jac` (every entry is overwritten).
+    #[inline(always)]
+    pub fn evaluate_into(&self, p: &Params, x: &Vec7, jac: &mut Jacobian) -> Vec7 {
         let (e, g) = self.expand(x);
         let ee = dot(&e, &e);
         let mut f = [ZERO; UNKNOWNS];
-        let mut jac = [[ZERO; UNKNOWNS]; UNKNOWNS];
         // Study quadric e·g: ∂/∂e = g, ∂/∂g = e.
         f[0] = dot(&e, &g);
         self.put_row(&mut jac[0], &g, &e);
@@ -89,7 +96,7 @@ impl Chart {
             let dg: Quat = std::array::from_fn(|k| u[k] * 4.0);
             self.put_row(&mut jac[1 + i], &de, &dg);
         }
-        (f, jac)
+        f
     }
 
     /// One Jacobian row from the gradients in the full coordinates `(e, g)`.

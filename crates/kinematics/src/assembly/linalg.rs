@@ -43,16 +43,38 @@ impl Lu {
     pub fn factor(m: &Jacobian) -> Option<Lu> {
         let mut lu = Lu {
             a: *m,
-            perm: [0, 1, 2, 3, 4, 5, 6],
+            perm: [0; N],
         };
-        let ok = lu.eliminate::<0>()
-            && lu.eliminate::<1>()
-            && lu.eliminate::<2>()
-            && lu.eliminate::<3>()
-            && lu.eliminate::<4>()
-            && lu.eliminate::<5>()
-            && lu.eliminate::<6>();
-        ok.then_some(lu)
+        lu.factor_in_place().then_some(lu)
+    }
+
+    /// A factorization of the zero matrix, to be overwritten through
+    /// [`Lu::matrix_mut`] and [`Lu::factor_in_place`].
+    pub(super) fn empty() -> Lu {
+        Lu {
+            a: [[Complex64::new(0.0, 0.0); N]; N],
+            perm: [0; N],
+        }
+    }
+
+    /// The stored matrix, to write a new one into before [`Lu::factor_in_place`].
+    #[inline(always)]
+    pub(super) fn matrix_mut(&mut self) -> &mut Jacobian {
+        &mut self.a
+    }
+
+    /// Factors the stored matrix in place; `false` when a pivot is zero or not finite
+    /// (the contents are then unusable).
+    #[inline]
+    pub(super) fn factor_in_place(&mut self) -> bool {
+        self.perm = [0, 1, 2, 3, 4, 5, 6];
+        self.eliminate::<0>()
+            && self.eliminate::<1>()
+            && self.eliminate::<2>()
+            && self.eliminate::<3>()
+            && self.eliminate::<4>()
+            && self.eliminate::<5>()
+            && self.eliminate::<6>()
     }
 
     /// Column `K` of the elimination: pivot search, row swap, multipliers, update.

@@ -154,14 +154,19 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
     let mut t = 1.0;
     let mut x = to_array(x_start);
     let mut p = path.params_at(t);
-    let Some(mut lu) = Lu::factor(&chart.evaluate(&p, &x).1) else {
+    // Two factorizations: the one at the current point (`lus[cur]`, used by the Taylor
+    // series) and the corrector's work space.
+    let mut lus = [Lu::empty(), Lu::empty()];
+    let mut cur = 0;
+    chart.evaluate_into(&p, &x, lus[cur].matrix_mut());
+    if !lus[cur].factor_in_place() {
         return PathEnd::Failed { t };
-    };
+    }
     let mut h_limit = s.max_step;
     let mut steps = 0;
     let mut tries = 0;
     while t > 0.0 {
-        let c = series(&p, path.direction(), &chart, &x, &lu);
+        let c = series(&p, path.direction(), &chart, &x, &lus[cur]);
         let (tau0, dtau) = path.tau(t);
         let last = norm(&c[TERMS - 1]);
         let scale = 1.0 + norm(&x);
@@ -179,7 +184,8 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
             let t1 = if h >= t { 0.0 } else { t - h };
             let mut x1 = horner(&c, path.tau(t1).0 - tau0);
             let p1 = path.params_at(t1);
-            if correct(&p1, &chart, &mut x1, &mut lu, s) {
+            if correct(&p1, &chart, &mut x1, &mut lus[1 - cur], s) {
+                cur = 1 - cur;
                 (t, x, p) = (t1, x1, p1);
                 h_limit = (2.0 * h).min(s.max_step);
                 break;
@@ -214,16 +220,17 @@ fn stopped(chart: &Chart, x: &Vec7, t: f64, s: &TrackSettings) -> PathEnd {
 }
 
 /// Newton's corrector at parameters `p` from the predicted point `x`, in place. On
-/// success `lu` holds the factorization of the last iteration's Jacobian.
+/// success `lu` holds the factorization of the last iteration's Jacobian (on failure its
+/// contents are unusable).
 #[inline(always)]
 fn correct(p: &Params, chart: &Chart, x: &mut Vec7, lu: &mut Lu, s: &TrackSettings) -> bool {
     let mut last = f64::INFINITY;
     for _ in 0..3 {
-        let (f, jac) = chart.evaluate(p, x);
-        let Some(fresh) = Lu::factor(&jac) else {
+        let f = chart.evaluate_into(p, x, lu.matrix_mut());
+        if !lu.factor_in_place() {
             return false;
-        };
-        let dx = fresh.solve_array(&f);
+        }
+        let dx = lu.solve_array(&f);
         for (xi, di) in x.iter_mut().zip(dx.iter()) {
             *xi -= di;
         }
@@ -235,7 +242,6 @@ fn correct(p: &Params, chart: &Chart, x: &mut Vec7, lu: &mut Lu, s: &TrackSettin
         // observed contraction (quadratic convergence makes θ itself of order n).
         let left = if last.is_finite() { n * n / last } else { n };
         if left <= s.corrector_tolerance {
-            *lu = fresh;
             return true;
         }
         last = n;
