@@ -1,7 +1,8 @@
 //! `stewart bench`: times the library on a fixed seeded set of poses.
 //!
-//! The figures are means over many calls of the same library functions the commands use,
-//! timed around the calls alone. Criterion benches (`cargo bench`) give the same figures
+//! Each figure is the median of five timed passes over the set (after one untimed pass
+//! that warms the caches and the thread pool), a pass being the mean over many calls of the
+//! same library functions the commands use, timed around the calls alone. Criterion benches (`cargo bench`) give the same figures
 //! with confidence intervals.
 
 use crate::error::{CliError, CliResult};
@@ -66,19 +67,25 @@ pub fn run(args: &BenchArgs) -> CliResult {
     let home = g.home_pose();
 
     let reps = (200_000 / args.poses).max(1);
-    let ik_ns = time_per_item(reps * 4, &poses, |p| {
-        black_box(leg_lengths(&g, black_box(p)));
+    let ik_ns = median_pass(|| {
+        time_per_item(reps * 4, &poses, |p| {
+            black_box(leg_lengths(&g, black_box(p)));
+        })
     });
     let mut failed = 0usize;
-    let fk_newton_warm_ns = time_per_item_zip(reps, &lengths, &warm, |l, w| {
-        if fk::newton(&g, black_box(l), black_box(w), &opts).is_err() {
-            failed += 1;
-        }
+    let fk_newton_warm_ns = median_pass(|| {
+        time_per_item_zip(reps, &lengths, &warm, |l, w| {
+            if fk::newton(&g, black_box(l), black_box(w), &opts).is_err() {
+                failed += 1;
+            }
+        })
     });
-    let fk_newton_cold_ns = time_per_item_zip(reps.div_ceil(4), &lengths, &poses, |l, _| {
-        if fk::newton(&g, black_box(l), black_box(&home), &opts).is_err() {
-            failed += 1;
-        }
+    let fk_newton_cold_ns = median_pass(|| {
+        time_per_item_zip(reps.div_ceil(4), &lengths, &poses, |l, _| {
+            if fk::newton(&g, black_box(l), black_box(&home), &opts).is_err() {
+                failed += 1;
+            }
+        })
     });
     if failed > 0 {
         return Err(CliError::compute(format!(
@@ -87,10 +94,12 @@ pub fn run(args: &BenchArgs) -> CliResult {
     }
     let model = fk::ConstraintFk::new(&g).map_err(|e| CliError::compute(e.to_string()))?;
     let fk_constraints_us = 1e-3
-        * time_per_item_zip(1, &lengths, &warm, |l, w| {
-            if model.solve(black_box(l), black_box(w), &opts).is_err() {
-                failed += 1;
-            }
+        * median_pass(|| {
+            time_per_item_zip(1, &lengths, &warm, |l, w| {
+                if model.solve(black_box(l), black_box(w), &opts).is_err() {
+                    failed += 1;
+                }
+            })
         });
     if failed > 0 {
         return Err(CliError::compute(format!(
@@ -108,11 +117,18 @@ pub fn run(args: &BenchArgs) -> CliResult {
         .map(|p| leg_lengths(&generic, p))
         .collect();
     let fk_all_ms = 1e-6
-        * time_per_item(1, &all_lengths, |l| {
-            match assembly::solve_all(generic.base(), generic.platform(), black_box(l), &all_opts) {
-                Ok(s) if s.finite_solutions == 40 => {}
-                _ => failed += 1,
-            }
+        * median_pass(|| {
+            time_per_item(1, &all_lengths, |l| {
+                match assembly::solve_all(
+                    generic.base(),
+                    generic.platform(),
+                    black_box(l),
+                    &all_opts,
+                ) {
+                    Ok(s) if s.finite_solutions == 40 => {}
+                    _ => failed += 1,
+                }
+            })
         });
     if failed > 0 {
         return Err(CliError::compute(format!(
@@ -159,6 +175,18 @@ fn generic_geometry(g: &Geometry, rng: &mut ChaCha8Rng) -> CliResult<Geometry> {
     let base = g.base().map(|p| jitter(&p));
     let platform = g.platform().map(|p| jitter(&p));
     Geometry::new(base, platform, g.limits()).map_err(|e| CliError::compute(e.to_string()))
+}
+
+/// Timed passes per figure.
+const PASSES: usize = 5;
+
+/// The median of [`PASSES`] runs of `pass` (each returning a time per item), after one
+/// untimed run: robust to a pass slowed by something else on the machine.
+fn median_pass(mut pass: impl FnMut() -> f64) -> f64 {
+    pass();
+    let mut t: [f64; PASSES] = std::array::from_fn(|_| pass());
+    t.sort_by(f64::total_cmp);
+    t[PASSES / 2]
 }
 
 fn time_per_item<T>(reps: usize, items: &[T], mut f: impl FnMut(&T)) -> f64 {

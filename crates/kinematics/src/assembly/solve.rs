@@ -109,35 +109,47 @@ pub fn solve_all(
         }
     }
 
-    let mut real: Vec<AssemblyMode> = Vec::new();
-    let mut complex = Vec::new();
-    for x in &found {
-        let Some(study) = Study::from_point(&start.patch, x) else {
-            continue;
-        };
-        let mut is_real = false;
+    // Classify and polish every endpoint (in parallel: each real one takes a Newton
+    // polish and an SVD), then drop duplicate poses in order.
+    let classify = |x: &Point| -> Option<Endpoint> {
+        let study = Study::from_point(&start.patch, x)?;
         if study.relative_imaginary() <= opts.imaginary_tolerance {
             let (q, t) = study.real_pose();
             let guess = scaled.unscale(&q, &t);
             let (pose, residual, iterations) = polish(base, platform, lengths, &guess);
             if residual <= opts.residual_tolerance {
-                is_real = true;
-                if !real
-                    .iter()
-                    .any(|m| same_pose(&m.pose, &pose, scaled.scale, opts.duplicate_tolerance))
-                {
-                    let condition_number = condition_number(base, platform, lengths, &pose);
-                    real.push(AssemblyMode {
-                        pose,
-                        residual,
-                        iterations,
-                        condition_number,
-                    });
-                }
+                let condition_number = condition_number(base, platform, lengths, &pose);
+                return Some(Endpoint::Real(AssemblyMode {
+                    pose,
+                    residual,
+                    iterations,
+                    condition_number,
+                }));
             }
         }
-        if !is_real && opts.include_complex {
-            complex.push(study.in_original_frame(&scaled, base, platform, lengths));
+        Some(Endpoint::Complex(Box::new(study)))
+    };
+    let endpoints: Vec<Option<Endpoint>> = if opts.parallel {
+        found.par_iter().map(classify).collect()
+    } else {
+        found.iter().map(classify).collect()
+    };
+    let mut real: Vec<AssemblyMode> = Vec::new();
+    let mut complex = Vec::new();
+    for e in endpoints.into_iter().flatten() {
+        match e {
+            Endpoint::Real(mode) => {
+                if !real
+                    .iter()
+                    .any(|m| same_pose(&m.pose, &mode.pose, scaled.scale, opts.duplicate_tolerance))
+                {
+                    real.push(mode);
+                }
+            }
+            Endpoint::Complex(study) if opts.include_complex => {
+                complex.push(study.in_original_frame(&scaled, base, platform, lengths));
+            }
+            Endpoint::Complex(_) => {}
         }
     }
     Ok(AllSolutions {
@@ -148,6 +160,14 @@ pub fn solve_all(
         paths_diverged,
         attempts,
     })
+}
+
+/// A tracked endpoint, classified.
+enum Endpoint {
+    /// A real assembly mode, polished.
+    Real(AssemblyMode),
+    /// A complex solution (or a real-looking one whose polish did not reach the tolerance).
+    Complex(Box<Study>),
 }
 
 fn is_new(known: &[Point], x: &Point) -> bool {
