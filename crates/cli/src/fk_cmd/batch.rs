@@ -336,3 +336,46 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use std::io::Write as _;
+
+    /// Every row of `text`, or the first error.
+    fn read_all(text: &str) -> CliResult<Vec<[f64; 6]>> {
+        let mut f = tempfile::NamedTempFile::new().unwrap();
+        f.write_all(text.as_bytes()).unwrap();
+        let g = stewart_kinematics::builtin_cpr();
+        let mut rows = Rows::open(f.path(), &g)?;
+        let mut out = Vec::new();
+        while let Some(r) = rows.next_row()? {
+            out.push(r.lengths);
+        }
+        Ok(out)
+    }
+
+    #[test]
+    fn header_comments_blank_lines_and_guesses() {
+        let text = "l1,l2,l3,l4,l5,l6\n# a comment\n\n0.6,0.61,0.62,0.63,0.64,0.65\n0.6,0.6,0.6,0.6,0.6,0.6, 0,0,0.6,0,0,0\n";
+        let rows = read_all(text).unwrap();
+        assert_eq!(rows, vec![[0.6, 0.61, 0.62, 0.63, 0.64, 0.65], [0.6; 6]]);
+        // A header after the first row is not a header.
+        let e = read_all("0.6,0.6,0.6,0.6,0.6,0.6\nl1,l2,l3,l4,l5,l6\n").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("line 2: column 1: \"l1\" is not a number"),
+            "{e}"
+        );
+        let e = read_all("0.6,0.6,0.6\n").unwrap_err();
+        assert!(e.to_string().contains("line 1: expected 6 columns"), "{e}");
+    }
+
+    proptest! {
+        #[test]
+        fn batch_text_never_panics(s in "(l1|,|-?[0-9.e]{1,6}|0\\.6|nan|inf|#|x|\\n| ){0,80}") {
+            let _ = read_all(&s);
+        }
+    }
+}
