@@ -341,7 +341,6 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
 mod tests {
     use super::*;
     use proptest::prelude::*;
-    use std::io::Write as _;
 
     /// Every row of `text`, or the first error.
     fn read_all(text: &str) -> CliResult<Vec<[f64; 6]>> {
