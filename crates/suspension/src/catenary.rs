@@ -181,27 +181,45 @@ impl Catenary {
                     flexibility: self.span(hn, vn).1,
                 });
             }
-            let mut alpha = 1.0;
-            let mut accepted = false;
-            for _ in 0..60 {
-                let (hn, vn) = (hh + alpha * step.x, v + alpha * step.y);
-                if hn > 0.0 {
-                    let (sn, fln) = self.span(hn, vn);
-                    let rn = sn - target;
-                    if rn.norm() < res.norm() {
-                        (hh, v, flex, res) = (hn, vn, fln, rn);
-                        accepted = true;
-                        break;
-                    }
-                }
-                alpha *= 0.5;
-            }
-            if !accepted {
-                return None;
-            }
+            let (x, rn, fln) = backtrack(
+                Vector2::new(hh, v),
+                step,
+                res.norm(),
+                |x| x.x > 0.0,
+                |x| {
+                    let (sn, fln) = self.span(x.x, x.y);
+                    (sn - target, fln)
+                },
+            )?;
+            (hh, v, flex, res) = (x.x, x.y, fln, rn);
         }
         None
     }
+}
+
+/// The halving line search of the two Newton solves: the first of `x + step`,
+/// `x + step/2`, … (at most 60 halvings) that stays `admissible` and brings the residual
+/// norm below `norm`, with the residual and what else `eval` returned there; `None` if
+/// no such point is found.
+fn backtrack<T>(
+    x: Vector2<f64>,
+    step: Vector2<f64>,
+    norm: f64,
+    admissible: impl Fn(&Vector2<f64>) -> bool,
+    eval: impl Fn(&Vector2<f64>) -> (Vector2<f64>, T),
+) -> Option<(Vector2<f64>, Vector2<f64>, T)> {
+    let mut alpha = 1.0;
+    for _ in 0..60 {
+        let xn = x + step * alpha;
+        if admissible(&xn) {
+            let (rn, extra) = eval(&xn);
+            if rn.norm() < norm {
+                return Some((xn, rn, extra));
+            }
+        }
+        alpha *= 0.5;
+    }
+    None
 }
 
 /// The catenary of stiffness `ea` and weight `weight` per length that spans `(l, h)`
@@ -263,23 +281,14 @@ pub fn hung(ea: f64, weight: f64, l: f64, h: f64, horizontal: f64) -> Option<(Ca
                 },
             ));
         }
-        let mut alpha = 1.0;
-        let mut accepted = false;
-        for _ in 0..60 {
-            let (vn, ln) = (v + alpha * step.x, l0 + alpha * step.y);
-            if ln > 0.0 {
-                let (rn, jn) = eval(ln, vn);
-                if rn.norm() < res.norm() {
-                    (v, l0, res, jac) = (vn, ln, rn, jn);
-                    accepted = true;
-                    break;
-                }
-            }
-            alpha *= 0.5;
-        }
-        if !accepted {
-            return None;
-        }
+        let (x, rn, jn) = backtrack(
+            Vector2::new(v, l0),
+            step,
+            res.norm(),
+            |x| x.y > 0.0,
+            |x| eval(x.y, x.x),
+        )?;
+        (v, l0, res, jac) = (x.x, x.y, rn, jn);
     }
     None
 }
