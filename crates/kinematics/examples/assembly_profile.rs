@@ -10,76 +10,16 @@
 //! is solved on the calling thread (`parallel: false`), then on rayon's pool; the paths of the first homotopy
 //! run are then tracked once more one by one to count their steps.
 
-use nalgebra::{Isometry3, Point3, Vector3};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+#[path = "../benches/support/instances.rs"]
+mod instances;
+
+use instances::instances;
 use std::hint::black_box;
 use std::time::Instant;
 use stewart_kinematics::assembly::path::ParameterPath;
 use stewart_kinematics::assembly::start::StartSystem;
-use stewart_kinematics::assembly::study::Params;
 use stewart_kinematics::assembly::tracker::{track, PathEnd};
-use stewart_kinematics::assembly::{gamma, solve_all, AllOptions};
-
-type Instance = ([Vector3<f64>; 6], [Vector3<f64>; 6], [f64; 6]);
-
-/// The `fk_all` benchmark's instances.
-fn instances(n: usize) -> Vec<Instance> {
-    let mut rng = ChaCha8Rng::seed_from_u64(2024);
-    let mut disc = |r: f64| loop {
-        let (x, y) = (rng.random_range(-r..r), rng.random_range(-r..r));
-        if x * x + y * y <= r * r {
-            break Vector3::new(x, y, rng.random_range(-0.2..0.2));
-        }
-    };
-    let mut rings = Vec::with_capacity(n);
-    for _ in 0..n {
-        let base: [Vector3<f64>; 6] = std::array::from_fn(|_| disc(1.0));
-        let platform: [Vector3<f64>; 6] = std::array::from_fn(|_| disc(0.7));
-        rings.push((base, platform));
-    }
-    let mut rng = ChaCha8Rng::seed_from_u64(2025);
-    rings
-        .into_iter()
-        .map(|(base, platform)| {
-            let t = Vector3::new(
-                rng.random_range(-0.2..0.2),
-                rng.random_range(-0.2..0.2),
-                rng.random_range(0.5..1.0),
-            );
-            let r = Vector3::new(
-                rng.random_range(-0.4..0.4),
-                rng.random_range(-0.4..0.4),
-                rng.random_range(-0.4..0.4),
-            );
-            let pose = Isometry3::new(t, r);
-            let lengths = std::array::from_fn(|i| {
-                (pose * Point3::from(platform[i]) - Point3::from(base[i])).norm()
-            });
-            (base, platform, lengths)
-        })
-        .collect()
-}
-
-/// Centre and scale like the solver does, so that the step counts are those it sees.
-fn scaled_params(inst: &Instance) -> Params {
-    let (base, platform, lengths) = inst;
-    let ca = base.iter().fold(Vector3::zeros(), |s, p| s + p) / 6.0;
-    let cb = platform.iter().fold(Vector3::zeros(), |s, p| s + p) / 6.0;
-    let a = base.map(|v| v - ca);
-    let b = platform.map(|v| v - cb);
-    let scale = a
-        .iter()
-        .chain(b.iter())
-        .map(|v| v.norm())
-        .chain(lengths.iter().copied())
-        .fold(0.0, f64::max);
-    Params::from_real(
-        &a.map(|v| v / scale),
-        &b.map(|v| v / scale),
-        &lengths.map(|l| l / scale),
-    )
-}
+use stewart_kinematics::assembly::{gamma, solve_all, target_params, AllOptions};
 
 fn main() {
     let n: usize = std::env::args()
@@ -123,7 +63,7 @@ fn main() {
     for inst in &set {
         let path = ParameterPath::new(
             &start.params,
-            &scaled_params(inst),
+            &target_params(&inst.0, &inst.1, &inst.2).expect("valid instance"),
             gamma(opts.gamma_seed, 0),
         );
         for x in &start.solutions {

@@ -100,5 +100,6 @@ pub mod tracker;
 pub use error::AssemblyError;
 pub use gamma::gamma;
 pub use options::AllOptions;
+pub use scaling::target_params;
 pub use solution::{AllSolutions, AssemblyMode, ComplexSolution};
 pub use solve::solve_all;

@@ -7,6 +7,7 @@
 //! `t + R b_i − a_i = L (t' + R b'_i − a'_i)`.
 
 use super::error::AssemblyError;
+use super::study::Params;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// Largest magnitude accepted for a coordinate or a length.
@@ -74,6 +75,11 @@ impl Scaled {
             base_centre,
             platform_centre,
         })
+    }
+
+    /// The homotopy's target parameters: the scaled instance's.
+    pub fn params(&self) -> Params {
+        Params::from_real(&self.base, &self.platform, &self.lengths)
     }
 
     /// The pose of the original instance from a pose of the scaled one.
@@ -158,4 +164,25 @@ fn check_collinear(
         return Err(AssemblyError::CollinearJoints { field });
     }
     Ok(())
+}
+
+/// The parameters [`super::solve_all`] tracks its paths to for an instance: checked, centred
+/// and scaled to unit size (module documentation), as the equations of [`super::study`]
+/// take them. For profiling and tests of the tracker itself.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use stewart_kinematics::assembly::{published::dietmaier, target_params};
+/// let (base, platform, lengths) = dietmaier();
+/// assert!(target_params(&base, &platform, &lengths).is_ok());
+/// let mut bad = lengths;
+/// bad[2] = -1.0;
+/// assert!(target_params(&base, &platform, &bad).is_err());
+/// ```
+pub fn target_params(
+    base: &[Vector3<f64>; 6],
+    platform: &[Vector3<f64>; 6],
+    lengths: &[f64; 6],
+) -> Result<Params, AssemblyError> {
+    Scaled::new(base, platform, lengths).map(|s| s.params())
 }

@@ -9,7 +9,7 @@ use super::polish::{condition_number, polish};
 use super::scaling::Scaled;
 use super::solution::{AllSolutions, AssemblyMode};
 use super::start::{StartSystem, GENERIC_SOLUTION_COUNT};
-use super::study::{Params, Point};
+use super::study::Point;
 use super::tracker::{track, PathEnd};
 use nalgebra::{Isometry3, Vector3};
 use rayon::prelude::*;
@@ -56,7 +56,7 @@ pub fn solve_all(
 ) -> Result<AllSolutions, AssemblyError> {
     opts.validate()?;
     let scaled = Scaled::new(base, platform, lengths)?;
-    let target = Params::from_real(&scaled.base, &scaled.platform, &scaled.lengths);
+    let target = scaled.params();
     let start = StartSystem::builtin();
     let settings = opts.tracking;
 
