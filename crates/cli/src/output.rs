@@ -18,19 +18,14 @@ pub fn create_dir(dir: &Path) -> CliResult<()> {
     })
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same directory, then a rename.
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, then a rename
+/// ([`AtomicFile`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
-    let tmp = temp_sibling(path);
-    let result = (|| -> std::io::Result<()> {
-        let mut f = fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    result.map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        CliError::input(format!("cannot write {}: {e}", path.display()))
-    })
+    let mut f = AtomicFile::create(path)?;
+    f.writer()
+        .write_all(bytes)
+        .map_err(|e| CliError::input(format!("cannot write {}: {e}", path.display())))?;
+    f.commit()
 }
 
 /// A file written piece by piece to a temporary sibling and renamed into place by
