@@ -8,19 +8,23 @@
 // Index loops with constant bounds are the clearest form of these formulas.
 #![allow(clippy::needless_range_loop)]
 
-use super::study::{apply_k, dot, Jacobian, Params, Patch, Point, Quat, UNKNOWNS, ZERO};
+use super::field::{Field, Lanes};
+use super::study::{apply_k, dot, Params, Patch, Point, UNKNOWNS};
 use num_complex::Complex64;
 
-/// Patch coordinates as a plain array.
-pub(super) type Vec7 = [Complex64; UNKNOWNS];
+/// Patch coordinates as a plain array (of one point, or of one point per lane).
+pub(super) type Vec7<T = Complex64> = [T; UNKNOWNS];
+
+/// A 7×7 matrix, row-major.
+pub(super) type Mat7<T = Complex64> = [[T; UNKNOWNS]; UNKNOWNS];
 
 /// The patch `c·(e, g) = 1` solved for `e₃`: `e₃ = e₃⁰ + Σ w_j x_j`.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Chart {
+pub(super) struct Chart<T = Complex64> {
     /// `∂e₃/∂x_j`.
-    pub w: Vec7,
+    pub w: Vec7<T>,
     /// `e₃` at `x = 0`, `1/c₃`.
-    pub e3_0: Complex64,
+    pub e3_0: T,
 }
 
 impl Chart {
@@ -31,10 +35,21 @@ impl Chart {
         }
     }
 
+    /// The same chart in every lane.
+    pub fn splat(&self) -> Chart<Lanes> {
+        Chart {
+            w: self.w.map(Lanes::splat),
+            e3_0: Lanes::splat(self.e3_0),
+        }
+    }
+}
+
+impl<T: Field> Chart<T> {
+
     /// `w·x`.
     #[inline(always)]
-    fn slope(&self, x: &Vec7) -> Complex64 {
-        let mut s = ZERO;
+    fn slope(&self, x: &Vec7<T>) -> T {
+        let mut s = T::ZERO;
         for j in 0..UNKNOWNS {
             s += self.w[j] * x[j];
         }
@@ -43,7 +58,7 @@ impl Chart {
 
     /// The full Study coordinates `(e, g)` of the point `x`.
     #[inline(always)]
-    pub fn expand(&self, x: &Vec7) -> (Quat, Quat) {
+    pub fn expand(&self, x: &Vec7<T>) -> ([T; 4], [T; 4]) {
         let e3 = self.e3_0 + self.slope(x);
         ([x[0], x[1], x[2], e3], [x[3], x[4], x[5], x[6]])
     }
@@ -51,16 +66,16 @@ impl Chart {
     /// The linear part of [`Chart::expand`], for a tangent or a Taylor coefficient of
     /// order `≥ 1`: `e₃ = w·x`.
     #[inline(always)]
-    pub fn expand_linear(&self, x: &Vec7) -> (Quat, Quat) {
+    pub fn expand_linear(&self, x: &Vec7<T>) -> ([T; 4], [T; 4]) {
         ([x[0], x[1], x[2], self.slope(x)], [x[3], x[4], x[5], x[6]])
     }
 
     /// Residual of the Study quadric and the six leg equations.
     #[inline(always)]
-    pub fn residual(&self, p: &Params, x: &Vec7) -> Vec7 {
+    pub fn residual(&self, p: &Params<T>, x: &Vec7<T>) -> Vec7<T> {
         let (e, g) = self.expand(x);
         let ee = dot(&e, &e);
-        let mut f = [ZERO; UNKNOWNS];
+        let mut f = [T::ZERO; UNKNOWNS];
         f[0] = dot(&e, &g);
         for i in 0..6 {
             let u = leg_u(p, i, &e, &g);
@@ -71,18 +86,18 @@ impl Chart {
 
     /// Residual and Jacobian with respect to the patch coordinates.
     #[inline(always)]
-    pub fn evaluate(&self, p: &Params, x: &Vec7) -> (Vec7, Jacobian) {
-        let mut jac = [[ZERO; UNKNOWNS]; UNKNOWNS];
+    pub fn evaluate(&self, p: &Params<T>, x: &Vec7<T>) -> (Vec7<T>, Mat7<T>) {
+        let mut jac = [[T::ZERO; UNKNOWNS]; UNKNOWNS];
         let f = self.evaluate_into(p, x, &mut jac);
         (f, jac)
     }
 
     /// [`Chart::evaluate`] writing the Jacobian into `jac` (every entry is overwritten).
     #[inline(always)]
-    pub fn evaluate_into(&self, p: &Params, x: &Vec7, jac: &mut Jacobian) -> Vec7 {
+    pub fn evaluate_into(&self, p: &Params<T>, x: &Vec7<T>, jac: &mut Mat7<T>) -> Vec7<T> {
         let (e, g) = self.expand(x);
         let ee = dot(&e, &e);
-        let mut f = [ZERO; UNKNOWNS];
+        let mut f = [T::ZERO; UNKNOWNS];
         // Study quadric e·g: ∂/∂e = g, ∂/∂g = e.
         f[0] = dot(&e, &g);
         self.put_row(&mut jac[0], &g, &e);
@@ -92,8 +107,8 @@ impl Chart {
             f[1 + i] = dot(&u, &u) - lam * ee;
             // ∂F/∂e = 2 Kᵀu − 2λe = −2 K u − 2λe (K is skew), ∂F/∂g = 4u.
             let ku = apply_k(&p.d[i], &p.s[i], &u);
-            let de: Quat = std::array::from_fn(|k| (ku[k] + lam * e[k]) * -2.0);
-            let dg: Quat = std::array::from_fn(|k| u[k] * 4.0);
+            let de: [T; 4] = std::array::from_fn(|k| (ku[k] + lam * e[k]) * -2.0);
+            let dg: [T; 4] = std::array::from_fn(|k| u[k] * 4.0);
             self.put_row(&mut jac[1 + i], &de, &dg);
         }
         f
@@ -101,7 +116,7 @@ impl Chart {
 
     /// One Jacobian row from the gradients in the full coordinates `(e, g)`.
     #[inline(always)]
-    fn put_row(&self, r: &mut [Complex64; UNKNOWNS], de: &Quat, dg: &Quat) {
+    fn put_row(&self, r: &mut Vec7<T>, de: &[T; 4], dg: &[T; 4]) {
         for k in 0..3 {
             r[k] = de[k] + de[3] * self.w[k];
         }
@@ -113,7 +128,7 @@ impl Chart {
 
 /// `u_i = 2g + K_i e`.
 #[inline(always)]
-pub(super) fn leg_u(p: &Params, i: usize, e: &Quat, g: &Quat) -> Quat {
+pub(super) fn leg_u<T: Field>(p: &Params<T>, i: usize, e: &[T; 4], g: &[T; 4]) -> [T; 4] {
     let ke = apply_k(&p.d[i], &p.s[i], e);
     std::array::from_fn(|k| g[k] * 2.0 + ke[k])
 }

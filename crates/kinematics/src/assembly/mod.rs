@@ -78,9 +78,11 @@
 //! parameters around random loops (monodromy), tracking every known solution with this
 //! module's tracker, until 40 distinct solutions are known.
 
+pub mod bundle;
 mod chart;
 mod classify;
 mod error;
+pub mod field;
 mod gamma;
 pub mod linalg;
 mod options;

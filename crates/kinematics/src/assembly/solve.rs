@@ -10,7 +10,8 @@ use super::scaling::Scaled;
 use super::solution::{AllSolutions, AssemblyMode};
 use super::start::{StartSystem, GENERIC_SOLUTION_COUNT};
 use super::study::Point;
-use super::tracker::{track, PathEnd};
+use super::bundle::track_all;
+use super::tracker::PathEnd;
 use nalgebra::{Isometry3, Vector3};
 use rayon::prelude::*;
 
@@ -67,19 +68,13 @@ pub fn solve_all(
     while attempts < opts.max_attempts && found.len() < GENERIC_SOLUTION_COUNT {
         let path = ParameterPath::new(&start.params, &target, gamma(opts.gamma_seed, attempts));
         attempts += 1;
-        let run = |x: &Point| track(&path, &start.patch, x, &settings);
-        let ends: Vec<PathEnd> = if opts.parallel {
-            // One path per task: path lengths vary several-fold, so the pool balances
-            // them one by one.
-            start
-                .solutions
-                .par_iter()
-                .with_max_len(1)
-                .map(run)
-                .collect()
-        } else {
-            start.solutions.iter().map(run).collect()
-        };
+        let ends = track_all(
+            &path,
+            &start.patch,
+            &start.solutions,
+            &settings,
+            opts.parallel,
+        );
         let mut clean = true;
         let mut this_run: Vec<Point> = Vec::with_capacity(GENERIC_SOLUTION_COUNT);
         paths_diverged = 0;

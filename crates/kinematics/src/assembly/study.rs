@@ -22,6 +22,7 @@
 //! stay polynomial over the complex numbers.
 
 use super::chart::{to_array, Chart};
+use super::field::Field;
 use nalgebra::{SVector, Vector3};
 use num_complex::Complex64;
 
@@ -42,14 +43,17 @@ pub(super) const ZERO: Complex64 = Complex64::new(0.0, 0.0);
 /// The parameters of one instance: per leg `d_i = a_i − b_i`, `s_i = a_i + b_i` and
 /// `λ_i = l_i²`. The equations are linear in each of them, which makes the straight line
 /// between two instances a parameter homotopy.
+///
+/// `T` is [`Complex64`] for one instance, or [`super::field::Lanes`] for one instance per
+/// SIMD lane.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params {
+pub struct Params<T = Complex64> {
     /// `d_i = a_i − b_i` for each leg.
-    pub d: [[Complex64; 3]; 6],
+    pub d: [[T; 3]; 6],
     /// `s_i = a_i + b_i` for each leg.
-    pub s: [[Complex64; 3]; 6],
+    pub s: [[T; 3]; 6],
     /// `λ_i = l_i²` for each leg.
-    pub lambda: [Complex64; 6],
+    pub lambda: [T; 6],
 }
 
 impl Params {
@@ -196,14 +200,14 @@ impl Patch {
 }
 
 /// Bilinear dot product `Σ x_k y_k` of two quaternions.
-#[inline]
-pub fn dot(x: &Quat, y: &Quat) -> Complex64 {
+#[inline(always)]
+pub fn dot<T: Field>(x: &[T; 4], y: &[T; 4]) -> T {
     x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3]
 }
 
 /// `K q = q b − a q = (d·q̄, −d q₀ + q̄ × s)` for `d = a − b`, `s = a + b`.
-#[inline]
-pub(super) fn apply_k(d: &[Complex64; 3], s: &[Complex64; 3], q: &Quat) -> Quat {
+#[inline(always)]
+pub(super) fn apply_k<T: Field>(d: &[T; 3], s: &[T; 3], q: &[T; 4]) -> [T; 4] {
     [
         d[0] * q[1] + d[1] * q[2] + d[2] * q[3],
         -d[0] * q[0] + q[2] * s[2] - q[3] * s[1],

@@ -17,9 +17,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::chart::{leg_u, to_array, Chart, Vec7};
-use super::linalg::Lu;
-use super::study::{apply_k, dot, Params, Patch, Point, Quat, ZERO};
-use num_complex::Complex64;
+use super::field::Field;
+use super::linalg::{Lu, Solve};
+use super::study::{apply_k, dot, Params, Patch, Point};
 
 /// Number of Taylor coefficients computed, `x₀ … x₅`.
 pub const TERMS: usize = 6;
@@ -38,28 +38,28 @@ pub fn coefficients(
 
 /// The series of the Study coordinates and of the legs' linear forms `u_i`, filled one
 /// order at a time.
-struct Series {
-    x: [Vec7; TERMS],
-    e: [Quat; TERMS],
-    g: [Quat; TERMS],
-    u: [[Quat; TERMS]; 6],
+struct Series<T> {
+    x: [Vec7<T>; TERMS],
+    e: [[T; 4]; TERMS],
+    g: [[T; 4]; TERMS],
+    u: [[[T; 4]; TERMS]; 6],
 }
 
-/// [`coefficients`] on plain arrays.
+/// [`coefficients`] on plain arrays, for one path or one path per lane.
 #[inline(always)]
-pub(super) fn series(
-    p: &Params,
-    delta: &Params,
-    chart: &Chart,
-    x: &Vec7,
-    lu: &Lu,
-) -> [Vec7; TERMS] {
+pub(super) fn series<T: Field>(
+    p: &Params<T>,
+    delta: &Params<T>,
+    chart: &Chart<T>,
+    x: &Vec7<T>,
+    lu: &impl Solve<T>,
+) -> [Vec7<T>; TERMS] {
     let (e0, g0) = chart.expand(x);
     let mut s = Series {
-        x: [[ZERO; 7]; TERMS],
-        e: [[ZERO; 4]; TERMS],
-        g: [[ZERO; 4]; TERMS],
-        u: [[[ZERO; 4]; TERMS]; 6],
+        x: [[T::ZERO; 7]; TERMS],
+        e: [[T::ZERO; 4]; TERMS],
+        g: [[T::ZERO; 4]; TERMS],
+        u: [[[T::ZERO; 4]; TERMS]; 6],
     };
     s.x[0] = *x;
     s.e[0] = e0;
@@ -67,17 +67,17 @@ pub(super) fn series(
     for i in 0..6 {
         s.u[i][0] = leg_u(p, i, &e0, &g0);
     }
-    order::<1>(&mut s, p, delta, chart, lu);
-    order::<2>(&mut s, p, delta, chart, lu);
-    order::<3>(&mut s, p, delta, chart, lu);
+    order::<T, 1>(&mut s, p, delta, chart, lu);
+    order::<T, 2>(&mut s, p, delta, chart, lu);
+    order::<T, 3>(&mut s, p, delta, chart, lu);
     if TERMS > 4 {
-        order::<4>(&mut s, p, delta, chart, lu);
+        order::<T, 4>(&mut s, p, delta, chart, lu);
     }
     if TERMS > 5 {
-        order::<5>(&mut s, p, delta, chart, lu);
+        order::<T, 5>(&mut s, p, delta, chart, lu);
     }
     if TERMS > 6 {
-        order::<6>(&mut s, p, delta, chart, lu);
+        order::<T, 6>(&mut s, p, delta, chart, lu);
     }
     s.x
 }
@@ -85,8 +85,8 @@ pub(super) fn series(
 /// `Σ_{j=lo}^{k−lo} a_j·a_{k−j}`, summed over each unordered pair once and doubled (called
 /// with constant `lo`, `k`, so that it unrolls).
 #[inline(always)]
-fn self_convolution(a: &[Quat; TERMS], lo: usize, k: usize) -> Complex64 {
-    let mut s = ZERO;
+fn self_convolution<T: Field>(a: &[[T; 4]; TERMS], lo: usize, k: usize) -> T {
+    let mut s = T::ZERO;
     let mut j = lo;
     while 2 * j < k {
         s += dot(&a[j], &a[k - j]);
@@ -101,14 +101,20 @@ fn self_convolution(a: &[Quat; TERMS], lo: usize, k: usize) -> Complex64 {
 
 /// The order-`K` coefficient (see the module documentation), from orders `0 … K−1`.
 #[inline(always)]
-fn order<const K: usize>(s: &mut Series, p: &Params, delta: &Params, chart: &Chart, lu: &Lu) {
-    let mut r = [ZERO; 7];
+fn order<T: Field, const K: usize>(
+    s: &mut Series<T>,
+    p: &Params<T>,
+    delta: &Params<T>,
+    chart: &Chart<T>,
+    lu: &impl Solve<T>,
+) {
+    let mut r = [T::ZERO; 7];
     for j in 1..K {
         r[0] += dot(&s.e[j], &s.g[K - j]);
     }
     let ee_inner = self_convolution(&s.e, 1, K);
     let ee_prev = self_convolution(&s.e, 0, K - 1);
-    let mut dke = [[ZERO; 4]; 6];
+    let mut dke = [[T::ZERO; 4]; 6];
     for i in 0..6 {
         dke[i] = apply_k(&delta.d[i], &delta.s[i], &s.e[K - 1]);
         r[1 + i] = dot(&s.u[i][0], &dke[i]) * 2.0 + self_convolution(&s.u[i], 1, K)

@@ -10,12 +10,12 @@
 //! Everything is fixed-size: a step allocates nothing.
 
 use super::chart::{norm_sqr, to_array, Chart, Vec7};
+use super::field::Field;
 use super::error::AssemblyError;
-use super::linalg::Lu;
+use super::linalg::{Lu, Solve};
 use super::path::ParameterPath;
 use super::study::{Params, Patch, Point};
 use super::taylor::{series, TERMS};
-use num_complex::Complex64;
 
 /// Settings of the path tracker.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -128,7 +128,7 @@ pub enum PathEnd {
     },
 }
 
-fn norm(x: &Vec7) -> f64 {
+pub(super) fn norm(x: &Vec7) -> f64 {
     norm_sqr(x).sqrt()
 }
 
@@ -138,11 +138,11 @@ fn rel_norm(dx: &Vec7, x: &Vec7) -> f64 {
 
 /// `Σ c_k σ^k` by Horner's rule.
 #[inline(always)]
-fn horner(c: &[Vec7; TERMS], sigma: Complex64) -> Vec7 {
+pub(super) fn horner<T: Field>(c: &[Vec7<T>; TERMS], sigma: T) -> Vec7<T> {
     let mut x = c[TERMS - 1];
     for k in (0..TERMS - 1).rev() {
         for (xi, ci) in x.iter_mut().zip(c[k].iter()) {
-            *xi = *xi * sigma + ci;
+            *xi = *xi * sigma + *ci;
         }
     }
     x
@@ -209,7 +209,7 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
 /// The end of a path that could not go on: at infinity when it stopped near the target
 /// (`t <` [`TrackSettings::infinity_zone`]) with `e` negligible next to `g` (the translation
 /// `t = 2 g e* / e·e` grows without bound), failed otherwise.
-fn stopped(chart: &Chart, x: &Vec7, t: f64, s: &TrackSettings) -> PathEnd {
+pub(super) fn stopped(chart: &Chart, x: &Vec7, t: f64, s: &TrackSettings) -> PathEnd {
     let (e, _) = chart.expand(x);
     let e_norm = e.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
     if t < s.infinity_zone && e_norm < s.infinity_ratio * norm(x) {
@@ -256,7 +256,7 @@ pub fn refine(p: &Params, patch: &Patch, x0: &Point, max_iter: usize) -> Option<
     refine_array(p, &Chart::new(patch), &to_array(x0), max_iter).map(Point::from)
 }
 
-fn refine_array(p: &Params, chart: &Chart, x0: &Vec7, max_iter: usize) -> Option<Vec7> {
+pub(super) fn refine_array(p: &Params, chart: &Chart, x0: &Vec7, max_iter: usize) -> Option<Vec7> {
     let mut x = *x0;
     let mut last = f64::INFINITY;
     let mut converged = false;

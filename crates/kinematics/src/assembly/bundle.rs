@@ -1,0 +1,435 @@
+//! Many paths at once: [`LANES`] paths side by side in SIMD registers, on each of rayon's
+//! threads.
+//!
+//! [`track_all`] runs the algorithm of [`super::tracker::track`] on a bundle of paths. Each
+//! lane is one path with its own `t`, step size and stage; the equations, the Taylor
+//! coefficients and the Newton corrector are evaluated for all lanes together
+//! ([`Lanes`], [`LaneLu`]), and a lane that finishes takes the next path from a queue
+//! shared by the threads. Every lane performs exactly the floating-point operations of
+//! the one-path tracker, so each path ends at the same point, bit for bit, after the same
+//! steps: the bundle changes the speed, not the answer.
+//!
+//! On x86-64 processors with AVX2 (detected at run time) the bundle is compiled for
+//! 256-bit registers, one [`Lanes`] per register; elsewhere the same code runs with the
+//! baseline instruction set.
+
+use super::chart::{Chart, Vec7};
+use super::field::{any, Field, Lanes, Mask, Reals, LANES};
+use super::linalg::{LaneLu, Solve};
+use super::path::ParameterPath;
+use super::study::{Params, Patch, Point};
+use super::taylor::{series, TERMS};
+use super::tracker::{horner, norm, refine_array, stopped, PathEnd, TrackSettings};
+use num_complex::Complex64;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Tracks every start solution in `starts` (at `t = 1` of `path`, in `patch` coordinates)
+/// to the target, on rayon's threads when `parallel`. The ends are in the order of
+/// `starts` and equal those of [`super::tracker::track`] one path at a time.
+///
+/// ```
+/// use stewart_kinematics::assembly::bundle::track_all;
+/// use stewart_kinematics::assembly::path::ParameterPath;
+/// use stewart_kinematics::assembly::start::StartSystem;
+/// use stewart_kinematics::assembly::tracker::{track, TrackSettings};
+/// use stewart_kinematics::assembly::{gamma, published::dietmaier, target_params};
+///
+/// let (base, platform, lengths) = dietmaier();
+/// let start = StartSystem::builtin();
+/// let target = target_params(&base, &platform, &lengths).unwrap();
+/// let path = ParameterPath::new(&start.params, &target, gamma(0, 0));
+/// let s = TrackSettings::default();
+/// let ends = track_all(&path, &start.patch, &start.solutions, &s, true);
+/// for (end, x) in ends.iter().zip(&start.solutions) {
+///     assert_eq!(*end, track(&path, &start.patch, x, &s));
+/// }
+/// ```
+pub fn track_all(
+    path: &ParameterPath,
+    patch: &Patch,
+    starts: &[Point],
+    settings: &TrackSettings,
+    parallel: bool,
+) -> Vec<PathEnd> {
+    let bundle = Bundle::new(path, patch, starts, settings);
+    let workers = if parallel {
+        rayon::current_num_threads().min(starts.len().div_ceil(LANES))
+    } else {
+        1
+    };
+    let done: Vec<Vec<(usize, PathEnd)>> = if workers > 1 {
+        (0..workers)
+            .into_par_iter()
+            .with_max_len(1)
+            .map(|_| bundle.work())
+            .collect()
+    } else {
+        vec![bundle.work()]
+    };
+    let mut ends = vec![PathEnd::Failed { t: 1.0 }; starts.len()];
+    for (i, end) in done.into_iter().flatten() {
+        ends[i] = end;
+    }
+    ends
+}
+
+/// What the threads share: the path, the start points, the queue of paths not yet taken.
+struct Bundle<'a> {
+    path: &'a ParameterPath,
+    starts: &'a [Point],
+    settings: &'a TrackSettings,
+    chart: Chart,
+    lane_chart: Chart<Lanes>,
+    target: Params<Lanes>,
+    direction: Params<Lanes>,
+    start_params: Params,
+    next: AtomicUsize,
+}
+
+/// Where a lane is in the algorithm of [`super::tracker::track`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Stage {
+    /// No path.
+    Idle,
+    /// A path just taken from the queue, at `t = 1`, not yet factored.
+    Fresh,
+    /// At an accepted point: needs the Taylor series and a step size.
+    Series,
+    /// Has a series and a step size to try.
+    Step,
+}
+
+/// One lane's path and step control.
+#[derive(Clone, Copy, Debug)]
+struct Lane {
+    stage: Stage,
+    path: usize,
+    t: f64,
+    h: f64,
+    h_limit: f64,
+    steps: usize,
+    tries: usize,
+    /// `τ(t)` at the current point, where the series is centred.
+    tau0: Complex64,
+    /// The `t` being tried.
+    t1: f64,
+}
+
+impl Lane {
+    const IDLE: Lane = Lane {
+        stage: Stage::Idle,
+        path: 0,
+        t: 1.0,
+        h: 0.0,
+        h_limit: 0.0,
+        steps: 0,
+        tries: 0,
+        tau0: Complex64::new(0.0, 0.0),
+        t1: 1.0,
+    };
+}
+
+impl<'a> Bundle<'a> {
+    fn new(
+        path: &'a ParameterPath,
+        patch: &Patch,
+        starts: &'a [Point],
+        settings: &'a TrackSettings,
+    ) -> Self {
+        let chart = Chart::new(patch);
+        Bundle {
+            path,
+            starts,
+            settings,
+            chart,
+            lane_chart: chart.splat(),
+            target: splat_params(path.target()),
+            direction: splat_params(path.direction()),
+            start_params: path.params_at(1.0),
+            next: AtomicUsize::new(0),
+        }
+    }
+
+    /// One thread's share: paths from the queue until it is empty.
+    fn work(&self) -> Vec<(usize, PathEnd)> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, checked just above.
+            return unsafe { self.work_avx2() };
+        }
+        self.work_lanes()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn work_avx2(&self) -> Vec<(usize, PathEnd)> {
+        self.work_lanes()
+    }
+
+    /// The tracker of [`super::tracker::track`], one path per lane.
+    #[inline(always)]
+    fn work_lanes(&self) -> Vec<(usize, PathEnd)> {
+        let s = self.settings;
+        let mut done = Vec::new();
+        let mut lanes = [Lane::IDLE; LANES];
+        let mut x: Vec7<Lanes> = [Lanes::ZERO; 7];
+        let mut p = self.target;
+        let mut lu = LaneLu::empty();
+        let mut work = LaneLu::empty();
+        let mut c = [[Lanes::ZERO; 7]; TERMS];
+        loop {
+            // Idle lanes take the next paths.
+            let mut fresh = [false; LANES];
+            for (l, lane) in lanes.iter_mut().enumerate() {
+                if lane.stage == Stage::Idle {
+                    let i = self.next.fetch_add(1, Ordering::Relaxed);
+                    if i < self.starts.len() {
+                        *lane = Lane {
+                            stage: Stage::Fresh,
+                            path: i,
+                            h_limit: s.max_step,
+                            ..Lane::IDLE
+                        };
+                        for (xk, sk) in x.iter_mut().zip(self.starts[i].iter()) {
+                            xk.set_lane(l, *sk);
+                        }
+                        set_params_lane(&mut p, l, &self.start_params);
+                        fresh[l] = true;
+                    }
+                }
+            }
+            if lanes.iter().all(|lane| lane.stage == Stage::Idle) {
+                return done;
+            }
+            if any(&fresh) {
+                self.lane_chart
+                    .evaluate_into(&p, &x, work.matrix_mut());
+                let factored = work.factor_in_place();
+                let take: Mask = std::array::from_fn(|l| fresh[l] && factored[l]);
+                lu.take_lanes(&work, &take);
+                for l in 0..LANES {
+                    if fresh[l] {
+                        if factored[l] {
+                            lanes[l].stage = Stage::Series;
+                        } else {
+                            done.push((lanes[l].path, PathEnd::Failed { t: 1.0 }));
+                            lanes[l].stage = Stage::Idle;
+                        }
+                    }
+                }
+            }
+            // The Taylor series at the lanes' new points, and their step sizes.
+            if lanes.iter().any(|lane| lane.stage == Stage::Series) {
+                c = series(&p, &self.direction, &self.lane_chart, &x, &lu);
+                for (l, lane) in lanes.iter_mut().enumerate() {
+                    if lane.stage == Stage::Series {
+                        let (tau0, dtau) = self.path.tau(lane.t);
+                        let last = norm(&lane_of(&c[TERMS - 1], l));
+                        let scale = 1.0 + norm(&lane_of(&x, l));
+                        let sigma = if last > 0.0 {
+                            0.9 * (s.predictor_tolerance * scale / last)
+                                .powf(1.0 / (TERMS - 1) as f64)
+                        } else {
+                            f64::INFINITY
+                        };
+                        lane.h = (sigma / dtau.norm()).min(lane.h_limit);
+                        lane.tau0 = tau0;
+                        lane.stage = Stage::Step;
+                    }
+                }
+            }
+            // Predict at each lane's next `t` and correct there.
+            let mut trying = [false; LANES];
+            let mut sigma = Lanes::ZERO;
+            let mut tau1 = Lanes::ZERO;
+            for (l, lane) in lanes.iter_mut().enumerate() {
+                if lane.stage != Stage::Step {
+                    continue;
+                }
+                lane.tries += 1;
+                if lane.tries > s.max_steps || lane.h < s.min_step {
+                    done.push((lane.path, stopped(&self.chart, &lane_of(&x, l), lane.t, s)));
+                    lane.stage = Stage::Idle;
+                    continue;
+                }
+                lane.t1 = if lane.h >= lane.t { 0.0 } else { lane.t - lane.h };
+                let tau = self.path.tau(lane.t1).0;
+                sigma.set_lane(l, tau - lane.tau0);
+                tau1.set_lane(l, tau);
+                trying[l] = true;
+            }
+            if !any(&trying) {
+                continue;
+            }
+            let mut x1 = horner(&c, sigma);
+            let mut p1 = lerp_lanes(&self.target, &self.direction, &tau1);
+            let at_target: Mask = std::array::from_fn(|l| trying[l] && lanes[l].t1 == 0.0);
+            if any(&at_target) {
+                p1 = select_params(&at_target, &self.target, &p1);
+            }
+            let ok = correct(&p1, &self.lane_chart, &mut x1, &mut work, &mut lu, &trying, s);
+            for k in 0..7 {
+                x[k] = Lanes::select(&ok, &x1[k], &x[k]);
+            }
+            p = select_params(&ok, &p1, &p);
+            for (l, lane) in lanes.iter_mut().enumerate() {
+                if !trying[l] {
+                    continue;
+                }
+                if !ok[l] {
+                    lane.h *= 0.5;
+                    continue;
+                }
+                lane.t = lane.t1;
+                lane.h_limit = (2.0 * lane.h).min(s.max_step);
+                lane.steps += 1;
+                let xl = lane_of(&x, l);
+                if norm(&xl) > s.divergence_bound {
+                    done.push((lane.path, PathEnd::Diverged { t: lane.t }));
+                    lane.stage = Stage::Idle;
+                } else if lane.t > 0.0 {
+                    lane.stage = Stage::Series;
+                } else {
+                    let end = match refine_array(self.path.target(), &self.chart, &xl, 8) {
+                        Some(x) => PathEnd::Finite {
+                            x: Point::from(x),
+                            steps: lane.steps,
+                        },
+                        None => stopped(&self.chart, &xl, 0.0, s),
+                    };
+                    done.push((lane.path, end));
+                    lane.stage = Stage::Idle;
+                }
+            }
+        }
+    }
+}
+
+/// The corrector of [`super::tracker`] in the lanes `trying`: at most three Newton
+/// iterations, each of which must contract. A lane that converges keeps its point in `x`
+/// and the factorization of its last Jacobian in `keep`; the others leave `keep` alone.
+#[inline(always)]
+fn correct(
+    p: &Params<Lanes>,
+    chart: &Chart<Lanes>,
+    x: &mut Vec7<Lanes>,
+    work: &mut LaneLu,
+    keep: &mut LaneLu,
+    trying: &Mask,
+    s: &TrackSettings,
+) -> Mask {
+    let mut pending = *trying;
+    let mut ok = [false; LANES];
+    let mut last = [f64::INFINITY; LANES];
+    for _ in 0..3 {
+        if !any(&pending) {
+            break;
+        }
+        let f = chart.evaluate_into(p, x, work.matrix_mut());
+        let factored = work.factor_in_place();
+        let dx = work.solve_array(&f);
+        let mut next = *x;
+        for (xi, di) in next.iter_mut().zip(dx.iter()) {
+            *xi -= *di;
+        }
+        let n = rel_norms(&dx, &next);
+        for k in 0..7 {
+            x[k] = Lanes::select(&pending, &next[k], &x[k]);
+        }
+        let mut converged = [false; LANES];
+        for l in 0..LANES {
+            if !pending[l] {
+                continue;
+            }
+            if !factored[l] || !n[l].is_finite() || n[l] > s.max_contraction * last[l] {
+                pending[l] = false;
+                continue;
+            }
+            let left = if last[l].is_finite() {
+                n[l] * n[l] / last[l]
+            } else {
+                n[l]
+            };
+            if left <= s.corrector_tolerance {
+                converged[l] = true;
+                ok[l] = true;
+                pending[l] = false;
+            } else {
+                last[l] = n[l];
+            }
+        }
+        if any(&converged) {
+            keep.take_lanes(work, &converged);
+        }
+    }
+    ok
+}
+
+/// `|dx| / (1 + |x|)` per lane, summed in the order of [`super::tracker`]'s norms.
+#[inline(always)]
+fn rel_norms(dx: &Vec7<Lanes>, x: &Vec7<Lanes>) -> Reals {
+    let (mut a, mut b) = ([0.0; LANES], [0.0; LANES]);
+    for k in 0..7 {
+        let (da, xb) = (dx[k].norm_sqr(), x[k].norm_sqr());
+        for l in 0..LANES {
+            a[l] += da[l];
+            b[l] += xb[l];
+        }
+    }
+    std::array::from_fn(|l| a[l].sqrt() / (1.0 + b[l].sqrt()))
+}
+
+/// Lane `l` of a point.
+#[inline(always)]
+fn lane_of(v: &Vec7<Lanes>, l: usize) -> Vec7 {
+    std::array::from_fn(|k| v[k].lane(l))
+}
+
+/// The same parameters in every lane.
+fn splat_params(p: &Params) -> Params<Lanes> {
+    Params {
+        d: p.d.map(|v| v.map(Lanes::splat)),
+        s: p.s.map(|v| v.map(Lanes::splat)),
+        lambda: p.lambda.map(Lanes::splat),
+    }
+}
+
+/// Sets lane `l` of `p` to `q`.
+fn set_params_lane(p: &mut Params<Lanes>, l: usize, q: &Params) {
+    for i in 0..6 {
+        for k in 0..3 {
+            p.d[i][k].set_lane(l, q.d[i][k]);
+            p.s[i][k].set_lane(l, q.s[i][k]);
+        }
+        p.lambda[i].set_lane(l, q.lambda[i]);
+    }
+}
+
+/// `target + τ direction` with one `τ` per lane (as [`ParameterPath::params_at`]).
+#[inline(always)]
+fn lerp_lanes(target: &Params<Lanes>, direction: &Params<Lanes>, tau: &Lanes) -> Params<Lanes> {
+    let mut p = *target;
+    for i in 0..6 {
+        for k in 0..3 {
+            p.d[i][k] += *tau * direction.d[i][k];
+            p.s[i][k] += *tau * direction.s[i][k];
+        }
+        p.lambda[i] += *tau * direction.lambda[i];
+    }
+    p
+}
+
+/// `if m { a } else { b }` per lane, for every parameter.
+#[inline(always)]
+fn select_params(m: &Mask, a: &Params<Lanes>, b: &Params<Lanes>) -> Params<Lanes> {
+    let mut p = *b;
+    for i in 0..6 {
+        for k in 0..3 {
+            p.d[i][k] = Lanes::select(m, &a.d[i][k], &b.d[i][k]);
+            p.s[i][k] = Lanes::select(m, &a.s[i][k], &b.s[i][k]);
+        }
+        p.lambda[i] = Lanes::select(m, &a.lambda[i], &b.lambda[i]);
+    }
+    p
+}

@@ -1,0 +1,275 @@
+//! The complex scalars the tracker computes with: one number ([`Complex64`]) or one number
+//! per SIMD lane ([`Lanes`]).
+//!
+//! The equations, their Jacobian, the Taylor coefficients and the triangular solves are
+//! written once, generic over [`Field`]. With `Complex64` they track one path; with
+//! [`Lanes`] they track [`LANES`] paths at once, each lane doing exactly the floating-point
+//! operations of the one-path code in the same order (same formulas as `num_complex`, no
+//! fused multiply-add), so that a lane's results equal the one-path tracker's bit for bit.
+
+// Lane loops with constant bounds are the form the compiler turns into vector code.
+#![allow(clippy::needless_range_loop)]
+
+use num_complex::Complex64;
+use std::ops::{Add, AddAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// A complex field element as the tracker's formulas need it.
+pub trait Field:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Mul<f64, Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign<f64>
+{
+    /// `0`.
+    const ZERO: Self;
+}
+
+impl Field for Complex64 {
+    const ZERO: Self = Complex64::new(0.0, 0.0);
+}
+
+/// Paths tracked side by side in [`Lanes`]: four `f64` fill one 256-bit register.
+pub const LANES: usize = 4;
+
+/// A per-lane flag.
+pub type Mask = [bool; LANES];
+
+/// One lane's real numbers.
+pub type Reals = [f64; LANES];
+
+/// [`LANES`] complex numbers, real and imaginary parts in separate arrays so that a
+/// complex product is four vector multiplications and two additions.
+///
+/// ```
+/// use num_complex::Complex64;
+/// use stewart_kinematics::assembly::field::Lanes;
+/// let a = Lanes::from_fn(|l| Complex64::new(l as f64, 1.0));
+/// let b = Lanes::splat(Complex64::new(0.5, -2.0));
+/// let c = a * b;
+/// for l in 0..4 {
+///     assert_eq!(c.lane(l), a.lane(l) * b.lane(l));
+/// }
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(32))]
+pub struct Lanes {
+    /// Real parts.
+    pub re: Reals,
+    /// Imaginary parts.
+    pub im: Reals,
+}
+
+impl Lanes {
+    /// The same number in every lane.
+    #[inline(always)]
+    pub fn splat(z: Complex64) -> Lanes {
+        Lanes {
+            re: [z.re; LANES],
+            im: [z.im; LANES],
+        }
+    }
+
+    /// Lane `l` is `f(l)`.
+    #[inline(always)]
+    pub fn from_fn(mut f: impl FnMut(usize) -> Complex64) -> Lanes {
+        let mut z = Lanes::ZERO;
+        for l in 0..LANES {
+            z.set_lane(l, f(l));
+        }
+        z
+    }
+
+    /// Lane `l`.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> Complex64 {
+        Complex64::new(self.re[l], self.im[l])
+    }
+
+    /// Sets lane `l`.
+    #[inline(always)]
+    pub fn set_lane(&mut self, l: usize, z: Complex64) {
+        self.re[l] = z.re;
+        self.im[l] = z.im;
+    }
+
+    /// `|z|²` per lane (`re² + im²`, as [`Complex64::norm_sqr`]).
+    #[inline(always)]
+    pub fn norm_sqr(&self) -> Reals {
+        let mut n = [0.0; LANES];
+        for l in 0..LANES {
+            n[l] = self.re[l] * self.re[l] + self.im[l] * self.im[l];
+        }
+        n
+    }
+
+    /// The complex conjugate divided by a real number per lane, `z̄ / d`.
+    #[inline(always)]
+    pub fn conj_div(&self, d: &Reals) -> Lanes {
+        let mut z = *self;
+        for l in 0..LANES {
+            z.re[l] /= d[l];
+            z.im[l] = -z.im[l] / d[l];
+        }
+        z
+    }
+
+    /// `if m { a } else { b }` per lane.
+    #[inline(always)]
+    pub fn select(m: &Mask, a: &Lanes, b: &Lanes) -> Lanes {
+        let mut z = *b;
+        for l in 0..LANES {
+            if m[l] {
+                z.re[l] = a.re[l];
+                z.im[l] = a.im[l];
+            }
+        }
+        z
+    }
+}
+
+impl Field for Lanes {
+    const ZERO: Self = Lanes {
+        re: [0.0; LANES],
+        im: [0.0; LANES],
+    };
+}
+
+impl Add for Lanes {
+    type Output = Lanes;
+    #[inline(always)]
+    fn add(mut self, o: Lanes) -> Lanes {
+        self += o;
+        self
+    }
+}
+
+impl Sub for Lanes {
+    type Output = Lanes;
+    #[inline(always)]
+    fn sub(mut self, o: Lanes) -> Lanes {
+        self -= o;
+        self
+    }
+}
+
+impl AddAssign for Lanes {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Lanes) {
+        for l in 0..LANES {
+            self.re[l] += o.re[l];
+            self.im[l] += o.im[l];
+        }
+    }
+}
+
+impl SubAssign for Lanes {
+    #[inline(always)]
+    fn sub_assign(&mut self, o: Lanes) {
+        for l in 0..LANES {
+            self.re[l] -= o.re[l];
+            self.im[l] -= o.im[l];
+        }
+    }
+}
+
+impl Mul for Lanes {
+    type Output = Lanes;
+    /// `(a + ib)(c + id) = (ac − bd) + i(ad + bc)`, as `num_complex`.
+    #[inline(always)]
+    fn mul(self, o: Lanes) -> Lanes {
+        let mut z = Lanes::ZERO;
+        for l in 0..LANES {
+            z.re[l] = self.re[l] * o.re[l] - self.im[l] * o.im[l];
+            z.im[l] = self.re[l] * o.im[l] + self.im[l] * o.re[l];
+        }
+        z
+    }
+}
+
+impl Mul<f64> for Lanes {
+    type Output = Lanes;
+    #[inline(always)]
+    fn mul(mut self, k: f64) -> Lanes {
+        self *= k;
+        self
+    }
+}
+
+impl MulAssign<f64> for Lanes {
+    #[inline(always)]
+    fn mul_assign(&mut self, k: f64) {
+        for l in 0..LANES {
+            self.re[l] *= k;
+            self.im[l] *= k;
+        }
+    }
+}
+
+impl Neg for Lanes {
+    type Output = Lanes;
+    #[inline(always)]
+    fn neg(self) -> Lanes {
+        let mut z = self;
+        for l in 0..LANES {
+            z.re[l] = -z.re[l];
+            z.im[l] = -z.im[l];
+        }
+        z
+    }
+}
+
+/// `true` in some lane.
+#[inline(always)]
+pub fn any(m: &Mask) -> bool {
+    m.iter().any(|&b| b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn c() -> impl Strategy<Value = Complex64> {
+        (-1e3..1e3f64, -1e3..1e3f64).prop_map(|(re, im)| Complex64::new(re, im))
+    }
+
+    fn lanes() -> impl Strategy<Value = Lanes> {
+        proptest::array::uniform4(c()).prop_map(|z| Lanes::from_fn(|l| z[l]))
+    }
+
+    proptest! {
+        /// Every operation does in each lane exactly what `num_complex` does.
+        #[test]
+        fn lanes_match_complex64_bit_for_bit(a in lanes(), b in lanes(), k in -1e3..1e3f64) {
+            for l in 0..LANES {
+                let (x, y) = (a.lane(l), b.lane(l));
+                prop_assert_eq!((a + b).lane(l), x + y);
+                prop_assert_eq!((a - b).lane(l), x - y);
+                prop_assert_eq!((a * b).lane(l), x * y);
+                prop_assert_eq!((a * k).lane(l), x * k);
+                prop_assert_eq!((-a).lane(l), -x);
+                prop_assert_eq!(a.norm_sqr()[l], x.norm_sqr());
+                let d = y.norm_sqr();
+                prop_assert_eq!(a.conj_div(&b.norm_sqr()).lane(l), x.conj() / d);
+            }
+        }
+    }
+
+    #[test]
+    fn select_takes_lanes_by_mask() {
+        let a = Lanes::splat(Complex64::new(1.0, 2.0));
+        let b = Lanes::splat(Complex64::new(3.0, 4.0));
+        let m = [true, false, false, true];
+        let z = Lanes::select(&m, &a, &b);
+        assert_eq!(z.lane(0), a.lane(0));
+        assert_eq!(z.lane(1), b.lane(1));
+        assert_eq!(z.lane(2), b.lane(2));
+        assert_eq!(z.lane(3), a.lane(3));
+        assert!(super::any(&m) && !super::any(&[false; LANES]));
+    }
+}

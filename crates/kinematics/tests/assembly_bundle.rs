@@ -1,0 +1,91 @@
+//! The bundled tracker (several paths per SIMD register, on rayon's threads) against the
+//! one-path tracker: every path must end at the same point, bit for bit, after the same
+//! number of steps, whatever the instance does (finite ends, paths to infinity, failures).
+mod assembly_support;
+
+use assembly_support::{hexagonal_rings, leg_lengths, random_instances};
+use nalgebra::{Isometry3, Vector3};
+use stewart_kinematics::assembly::bundle::track_all;
+use stewart_kinematics::assembly::path::ParameterPath;
+use stewart_kinematics::assembly::start::StartSystem;
+use stewart_kinematics::assembly::tracker::{track, PathEnd, TrackSettings};
+use stewart_kinematics::assembly::{gamma, published::dietmaier, target_params};
+
+/// Tracks all 40 paths both ways and returns how many ended finite, at infinity, failed.
+fn compare(
+    base: &[Vector3<f64>; 6],
+    platform: &[Vector3<f64>; 6],
+    lengths: &[f64; 6],
+    s: &TrackSettings,
+    seed: u64,
+) -> [usize; 3] {
+    let start = StartSystem::builtin();
+    let target = target_params(base, platform, lengths).expect("valid instance");
+    let path = ParameterPath::new(&start.params, &target, gamma(seed, 0));
+    let one: Vec<PathEnd> = start
+        .solutions
+        .iter()
+        .map(|x| track(&path, &start.patch, x, s))
+        .collect();
+    for parallel in [false, true] {
+        let all = track_all(&path, &start.patch, &start.solutions, s, parallel);
+        assert_eq!(all, one, "parallel: {parallel}");
+    }
+    let mut counts = [0; 3];
+    for end in &one {
+        counts[match end {
+            PathEnd::Finite { .. } => 0,
+            PathEnd::Diverged { .. } => 1,
+            PathEnd::Failed { .. } => 2,
+        }] += 1;
+    }
+    counts
+}
+
+#[test]
+fn random_instances_end_identically() {
+    let s = TrackSettings::default();
+    for (k, inst) in random_instances(41, 24).iter().enumerate() {
+        let counts = compare(&inst.base, &inst.platform, &inst.lengths, &s, k as u64);
+        assert_eq!(counts, [40, 0, 0], "instance {k}");
+    }
+}
+
+#[test]
+fn forty_real_modes_end_identically() {
+    let (base, platform, lengths) = dietmaier();
+    for seed in 0..3 {
+        let counts = compare(&base, &platform, &lengths, &TrackSettings::default(), seed);
+        assert_eq!(counts, [40, 0, 0]);
+    }
+}
+
+#[test]
+fn paths_to_infinity_end_identically() {
+    let (base, platform) = hexagonal_rings(0.5, 0.5, 15.0, 15.0);
+    let pose = Isometry3::new(
+        Vector3::new(0.01, -0.02, 0.62),
+        Vector3::new(0.03, -0.02, 0.05),
+    );
+    let lengths = leg_lengths(&base, &platform, &pose);
+    let counts = compare(&base, &platform, &lengths, &TrackSettings::default(), 0);
+    assert!(counts[1] > 0, "{counts:?}");
+}
+
+#[test]
+fn failed_paths_end_identically() {
+    // A step budget too small for most paths, and a singular pose (parallel identical
+    // rings, every leg vertical: double roots).
+    let inst = random_instances(7, 1)[0];
+    let tight = TrackSettings {
+        max_steps: 20,
+        ..TrackSettings::default()
+    };
+    let counts = compare(&inst.base, &inst.platform, &inst.lengths, &tight, 0);
+    assert!(counts[2] > 0 && counts[0] > 0, "{counts:?}");
+
+    let (base, platform) = hexagonal_rings(0.5, 0.5, 15.0, 45.0);
+    let lengths = leg_lengths(&base, &platform, &Isometry3::translation(0.0, 0.0, 0.6));
+    let counts = compare(&base, &platform, &lengths, &TrackSettings::default(), 0);
+    assert!(counts[2] > 0, "{counts:?}");
+}
