@@ -21,8 +21,8 @@ use super::study::{Params, Patch, Point};
 use super::taylor::{series, TERMS};
 use super::tracker::{horner, norm, refine_array, stopped, PathEnd, TrackSettings};
 use num_complex::Complex64;
-use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::OnceLock;
 
 /// Tracks every start solution in `starts` (at `t = 1` of `path`, in `patch` coordinates)
 /// to the target, on rayon's threads when `parallel`. The ends are in the order of
@@ -52,30 +52,111 @@ pub fn track_all(
     settings: &TrackSettings,
     parallel: bool,
 ) -> Vec<PathEnd> {
-    let bundle = Bundle::new(path, patch, starts, settings);
-    let workers = if parallel {
-        rayon::current_num_threads().min(starts.len().div_ceil(LANES))
+    track_all_then(path, patch, starts, settings, parallel, |_| ())
+        .into_iter()
+        .map(|(end, ())| end)
+        .collect()
+}
+
+/// [`track_all`], and `then` applied to each end by the thread that tracked the path, as
+/// soon as it ends (the work on the ends runs in parallel with the tracking).
+///
+/// ```
+/// use stewart_kinematics::assembly::bundle::track_all_then;
+/// use stewart_kinematics::assembly::path::ParameterPath;
+/// use stewart_kinematics::assembly::start::StartSystem;
+/// use stewart_kinematics::assembly::tracker::{PathEnd, TrackSettings};
+/// use stewart_kinematics::assembly::{gamma, published::dietmaier, target_params};
+///
+/// let (base, platform, lengths) = dietmaier();
+/// let start = StartSystem::builtin();
+/// let target = target_params(&base, &platform, &lengths).unwrap();
+/// let path = ParameterPath::new(&start.params, &target, gamma(0, 0));
+/// let steps = track_all_then(&path, &start.patch, &start.solutions, &TrackSettings::default(),
+///     true, |end| match end { PathEnd::Finite { steps, .. } => *steps, _ => 0 });
+/// assert!(steps.iter().all(|(_, n)| *n > 0));
+/// ```
+pub fn track_all_then<T: Send + Sync, F: Fn(&PathEnd) -> T + Sync>(
+    path: &ParameterPath,
+    patch: &Patch,
+    starts: &[Point],
+    settings: &TrackSettings,
+    parallel: bool,
+    then: F,
+) -> Vec<(PathEnd, T)> {
+    let queue = Queue::new(starts.len(), then);
+    let bundle = Bundle::new(path, patch, starts, settings, &queue);
+    let helpers = if parallel {
+        rayon::current_num_threads()
+            .min(starts.len().div_ceil(LANES))
+            .saturating_sub(1)
     } else {
-        1
+        0
     };
-    let done: Vec<Vec<(usize, PathEnd)>> = if workers > 1 {
-        (0..workers)
-            .into_par_iter()
-            .with_max_len(1)
-            .map(|_| bundle.work())
-            .collect()
+    if helpers == 0 {
+        bundle.work();
     } else {
-        vec![bundle.work()]
-    };
-    let mut ends = vec![PathEnd::Failed { t: 1.0 }; starts.len()];
-    for (i, end) in done.into_iter().flatten() {
-        ends[i] = end;
+        // The calling thread tracks too, so that the paths start at once and no thread has
+        // to be woken to finish; the helpers join as soon as the pool runs them.
+        rayon::in_place_scope(|scope| {
+            for _ in 0..helpers {
+                scope.spawn(|_| bundle.work());
+            }
+            bundle.work();
+            queue.wait();
+        });
     }
-    ends
+    queue.into_ends()
+}
+
+/// The paths not yet taken, and the ends of those taken with what `then` made of them.
+struct Queue<T, F> {
+    next: AtomicUsize,
+    running: AtomicUsize,
+    ends: Vec<OnceLock<(PathEnd, T)>>,
+    then: F,
+}
+
+impl<T, F: Fn(&PathEnd) -> T> Queue<T, F> {
+    fn new(paths: usize, then: F) -> Self {
+        Queue {
+            next: AtomicUsize::new(0),
+            running: AtomicUsize::new(paths),
+            ends: (0..paths).map(|_| OnceLock::new()).collect(),
+            then,
+        }
+    }
+
+    /// The next path to track, if any is left.
+    fn take(&self) -> Option<usize> {
+        let i = self.next.fetch_add(1, Ordering::Relaxed);
+        (i < self.ends.len()).then_some(i)
+    }
+
+    /// Records how path `i` ended.
+    fn finish(&self, i: usize, end: PathEnd) {
+        let first = self.ends[i].set((end, (self.then)(&end))).is_ok();
+        debug_assert!(first, "path {i} ended twice");
+        self.running.fetch_sub(1, Ordering::Release);
+    }
+
+    /// Waits until every path has ended (the other threads are finishing their last ones).
+    fn wait(&self) {
+        while self.running.load(Ordering::Acquire) > 0 {
+            std::thread::yield_now();
+        }
+    }
+
+    fn into_ends(self) -> Vec<(PathEnd, T)> {
+        self.ends
+            .into_iter()
+            .map(|end| end.into_inner().expect("every path ends"))
+            .collect()
+    }
 }
 
 /// What the threads share: the path, the start points, the queue of paths not yet taken.
-struct Bundle<'a> {
+struct Bundle<'a, T, F> {
     path: &'a ParameterPath,
     starts: &'a [Point],
     settings: &'a TrackSettings,
@@ -84,7 +165,7 @@ struct Bundle<'a> {
     target: Params<Lanes>,
     direction: Params<Lanes>,
     start_params: Params,
-    next: AtomicUsize,
+    queue: &'a Queue<T, F>,
 }
 
 /// Where a lane is in the algorithm of [`super::tracker::track`].
@@ -130,12 +211,13 @@ impl Lane {
     };
 }
 
-impl<'a> Bundle<'a> {
+impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
     fn new(
         path: &'a ParameterPath,
         patch: &Patch,
         starts: &'a [Point],
         settings: &'a TrackSettings,
+        queue: &'a Queue<T, F>,
     ) -> Self {
         let chart = Chart::new(patch);
         Bundle {
@@ -147,31 +229,32 @@ impl<'a> Bundle<'a> {
             target: splat_params(path.target()),
             direction: splat_params(path.direction()),
             start_params: path.params_at(1.0),
-            next: AtomicUsize::new(0),
+            queue,
         }
     }
 
     /// One thread's share: paths from the queue until it is empty.
-    fn work(&self) -> Vec<(usize, PathEnd)> {
+    fn work(&self) {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor has AVX2, checked just above.
-            return unsafe { self.work_avx2() };
+            unsafe { self.work_avx2() };
+            return;
         }
         self.work_lanes()
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn work_avx2(&self) -> Vec<(usize, PathEnd)> {
+    fn work_avx2(&self) {
         self.work_lanes()
     }
 
     /// The tracker of [`super::tracker::track`], one path per lane.
     #[inline(always)]
-    fn work_lanes(&self) -> Vec<(usize, PathEnd)> {
+    fn work_lanes(&self) {
         let s = self.settings;
-        let mut done = Vec::new();
+        let done = self.queue;
         let mut lanes = [Lane::IDLE; LANES];
         let mut x: Vec7<Lanes> = [Lanes::ZERO; 7];
         let mut p = self.target;
@@ -183,8 +266,7 @@ impl<'a> Bundle<'a> {
             let mut fresh = [false; LANES];
             for (l, lane) in lanes.iter_mut().enumerate() {
                 if lane.stage == Stage::Idle {
-                    let i = self.next.fetch_add(1, Ordering::Relaxed);
-                    if i < self.starts.len() {
+                    if let Some(i) = self.queue.take() {
                         *lane = Lane {
                             stage: Stage::Fresh,
                             path: i,
@@ -200,11 +282,10 @@ impl<'a> Bundle<'a> {
                 }
             }
             if lanes.iter().all(|lane| lane.stage == Stage::Idle) {
-                return done;
+                return;
             }
             if any(&fresh) {
-                self.lane_chart
-                    .evaluate_into(&p, &x, work.matrix_mut());
+                self.lane_chart.evaluate_into(&p, &x, work.matrix_mut());
                 let factored = work.factor_in_place();
                 let take: Mask = std::array::from_fn(|l| fresh[l] && factored[l]);
                 lu.take_lanes(&work, &take);
@@ -213,7 +294,7 @@ impl<'a> Bundle<'a> {
                         if factored[l] {
                             lanes[l].stage = Stage::Series;
                         } else {
-                            done.push((lanes[l].path, PathEnd::Failed { t: 1.0 }));
+                            done.finish(lanes[l].path, PathEnd::Failed { t: 1.0 });
                             lanes[l].stage = Stage::Idle;
                         }
                     }
@@ -249,11 +330,15 @@ impl<'a> Bundle<'a> {
                 }
                 lane.tries += 1;
                 if lane.tries > s.max_steps || lane.h < s.min_step {
-                    done.push((lane.path, stopped(&self.chart, &lane_of(&x, l), lane.t, s)));
+                    done.finish(lane.path, stopped(&self.chart, &lane_of(&x, l), lane.t, s));
                     lane.stage = Stage::Idle;
                     continue;
                 }
-                lane.t1 = if lane.h >= lane.t { 0.0 } else { lane.t - lane.h };
+                lane.t1 = if lane.h >= lane.t {
+                    0.0
+                } else {
+                    lane.t - lane.h
+                };
                 let tau = self.path.tau(lane.t1).0;
                 sigma.set_lane(l, tau - lane.tau0);
                 tau1.set_lane(l, tau);
@@ -268,7 +353,15 @@ impl<'a> Bundle<'a> {
             if any(&at_target) {
                 p1 = select_params(&at_target, &self.target, &p1);
             }
-            let ok = correct(&p1, &self.lane_chart, &mut x1, &mut work, &mut lu, &trying, s);
+            let ok = correct(
+                &p1,
+                &self.lane_chart,
+                &mut x1,
+                &mut work,
+                &mut lu,
+                &trying,
+                s,
+            );
             for k in 0..7 {
                 x[k] = Lanes::select(&ok, &x1[k], &x[k]);
             }
@@ -286,7 +379,7 @@ impl<'a> Bundle<'a> {
                 lane.steps += 1;
                 let xl = lane_of(&x, l);
                 if norm(&xl) > s.divergence_bound {
-                    done.push((lane.path, PathEnd::Diverged { t: lane.t }));
+                    done.finish(lane.path, PathEnd::Diverged { t: lane.t });
                     lane.stage = Stage::Idle;
                 } else if lane.t > 0.0 {
                     lane.stage = Stage::Series;
@@ -298,7 +391,7 @@ impl<'a> Bundle<'a> {
                         },
                         None => stopped(&self.chart, &xl, 0.0, s),
                     };
-                    done.push((lane.path, end));
+                    done.finish(lane.path, end);
                     lane.stage = Stage::Idle;
                 }
             }

@@ -45,7 +45,6 @@ impl Chart {
 }
 
 impl<T: Field> Chart<T> {
-
     /// `w·x`.
     #[inline(always)]
     fn slope(&self, x: &Vec7<T>) -> T {

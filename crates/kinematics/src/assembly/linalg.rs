@@ -309,7 +309,9 @@ mod tests {
     #[test]
     fn lane_factorization_equals_the_scalar_one_bit_for_bit() {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
-        let c = |rng: &mut ChaCha8Rng| Complex64::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        let c = |rng: &mut ChaCha8Rng| {
+            Complex64::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+        };
         for trial in 0..200 {
             let mats: [Jacobian; LANES] = std::array::from_fn(|l| {
                 let mut m = [[Complex64::new(0.0, 0.0); N]; N];

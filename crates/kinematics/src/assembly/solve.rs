@@ -1,5 +1,6 @@
 //! `solve_all`: track the 40 paths, retry with a new `γ` if needed, classify, polish.
 
+use super::bundle::track_all_then;
 use super::classify::Study;
 use super::error::AssemblyError;
 use super::gamma::gamma;
@@ -10,10 +11,8 @@ use super::scaling::Scaled;
 use super::solution::{AllSolutions, AssemblyMode};
 use super::start::{StartSystem, GENERIC_SOLUTION_COUNT};
 use super::study::Point;
-use super::bundle::track_all;
 use super::tracker::PathEnd;
 use nalgebra::{Isometry3, Vector3};
-use rayon::prelude::*;
 
 /// Two endpoints closer than this, relative to `1 + |x|` in patch coordinates, are one
 /// solution.
@@ -61,52 +60,12 @@ pub fn solve_all(
     let start = StartSystem::builtin();
     let settings = opts.tracking;
 
-    let mut found: Vec<Point> = Vec::with_capacity(GENERIC_SOLUTION_COUNT);
-    let mut paths_failed = 0;
-    let mut paths_diverged = 0;
-    let mut attempts = 0;
-    while attempts < opts.max_attempts && found.len() < GENERIC_SOLUTION_COUNT {
-        let path = ParameterPath::new(&start.params, &target, gamma(opts.gamma_seed, attempts));
-        attempts += 1;
-        let ends = track_all(
-            &path,
-            &start.patch,
-            &start.solutions,
-            &settings,
-            opts.parallel,
-        );
-        let mut clean = true;
-        let mut this_run: Vec<Point> = Vec::with_capacity(GENERIC_SOLUTION_COUNT);
-        paths_diverged = 0;
-        for end in ends {
-            match end {
-                PathEnd::Finite { x, .. } => {
-                    if is_new(&this_run, &x) {
-                        this_run.push(x);
-                    } else {
-                        clean = false;
-                    }
-                }
-                PathEnd::Diverged { .. } => paths_diverged += 1,
-                PathEnd::Failed { .. } => {
-                    paths_failed += 1;
-                    clean = false;
-                }
-            }
-        }
-        for x in this_run {
-            if is_new(&found, &x) {
-                found.push(x);
-            }
-        }
-        if clean {
-            break;
-        }
-    }
-
-    // Classify and polish every endpoint (in parallel: each real one takes a Newton
-    // polish and an SVD), then drop duplicate poses in order.
-    let classify = |x: &Point| -> Option<Endpoint> {
+    // Each endpoint is classified and, when real, polished (a Newton polish and an SVD) by
+    // the thread that tracked its path, as soon as the path ends.
+    let classify = |end: &PathEnd| -> Option<Endpoint> {
+        let PathEnd::Finite { x, .. } = end else {
+            return None;
+        };
         let study = Study::from_point(&start.patch, x)?;
         if study.relative_imaginary() <= opts.imaginary_tolerance {
             let (q, t) = study.real_pose();
@@ -124,14 +83,57 @@ pub fn solve_all(
         }
         Some(Endpoint::Complex(Box::new(study)))
     };
-    let endpoints: Vec<Option<Endpoint>> = if opts.parallel {
-        found.par_iter().map(classify).collect()
-    } else {
-        found.iter().map(classify).collect()
-    };
+
+    let mut found: Vec<(Point, Option<Endpoint>)> = Vec::with_capacity(GENERIC_SOLUTION_COUNT);
+    let mut paths_failed = 0;
+    let mut paths_diverged = 0;
+    let mut attempts = 0;
+    while attempts < opts.max_attempts && found.len() < GENERIC_SOLUTION_COUNT {
+        let path = ParameterPath::new(&start.params, &target, gamma(opts.gamma_seed, attempts));
+        attempts += 1;
+        let ends = track_all_then(
+            &path,
+            &start.patch,
+            &start.solutions,
+            &settings,
+            opts.parallel,
+            classify,
+        );
+        let mut clean = true;
+        let mut this_run: Vec<(Point, Option<Endpoint>)> =
+            Vec::with_capacity(GENERIC_SOLUTION_COUNT);
+        paths_diverged = 0;
+        for (end, endpoint) in ends {
+            match end {
+                PathEnd::Finite { x, .. } => {
+                    if is_new(&this_run, &x) {
+                        this_run.push((x, endpoint));
+                    } else {
+                        clean = false;
+                    }
+                }
+                PathEnd::Diverged { .. } => paths_diverged += 1,
+                PathEnd::Failed { .. } => {
+                    paths_failed += 1;
+                    clean = false;
+                }
+            }
+        }
+        for (x, endpoint) in this_run {
+            if is_new(&found, &x) {
+                found.push((x, endpoint));
+            }
+        }
+        if clean {
+            break;
+        }
+    }
+
+    // Real modes in order, without duplicate poses.
     let mut real: Vec<AssemblyMode> = Vec::new();
     let mut complex = Vec::new();
-    for e in endpoints.into_iter().flatten() {
+    let finite_solutions = found.len();
+    for e in found.into_iter().filter_map(|(_, e)| e) {
         match e {
             Endpoint::Real(mode) => {
                 if !real
@@ -150,7 +152,7 @@ pub fn solve_all(
     Ok(AllSolutions {
         real,
         complex,
-        finite_solutions: found.len(),
+        finite_solutions,
         paths_failed,
         paths_diverged,
         attempts,
@@ -165,9 +167,9 @@ enum Endpoint {
     Complex(Box<Study>),
 }
 
-fn is_new(known: &[Point], x: &Point) -> bool {
+fn is_new<E>(known: &[(Point, E)], x: &Point) -> bool {
     let tol = SAME_ENDPOINT * (1.0 + x.norm());
-    known.iter().all(|k| (k - x).norm() > tol)
+    known.iter().all(|(k, _)| (k - x).norm() > tol)
 }
 
 fn same_pose(a: &Isometry3<f64>, b: &Isometry3<f64>, scale: f64, tol: f64) -> bool {

@@ -10,8 +10,8 @@
 //! Everything is fixed-size: a step allocates nothing.
 
 use super::chart::{norm_sqr, to_array, Chart, Vec7};
-use super::field::Field;
 use super::error::AssemblyError;
+use super::field::Field;
 use super::linalg::{Lu, Solve};
 use super::path::ParameterPath;
 use super::study::{Params, Patch, Point};
