@@ -14,11 +14,11 @@
 //! baseline instruction set.
 
 use super::chart::{Chart, Vec7};
-use super::field::{any, Field, Lanes, Mask, Reals, LANES};
+use super::field::{any, build, Field, Lanes, Mask, Reals, LANES};
 use super::linalg::{LaneLu, Solve};
 use super::path::ParameterPath;
 use super::study::{Params, Patch, Point};
-use super::taylor::{series, TERMS};
+use super::taylor::{Series, TERMS};
 use super::tracker::{horner, norm, refine_array, stopped, PathEnd, TrackSettings};
 use num_complex::Complex64;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -260,7 +260,7 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
         let mut p = self.target;
         let mut lu = LaneLu::empty();
         let mut work = LaneLu::empty();
-        let mut c = [[Lanes::ZERO; 7]; TERMS];
+        let mut c = Series::new();
         loop {
             // Idle lanes take the next paths.
             let mut fresh = [false; LANES];
@@ -281,13 +281,13 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
                     }
                 }
             }
-            if lanes.iter().all(|lane| lane.stage == Stage::Idle) {
+            if !any(&lanes.map(|lane| lane.stage != Stage::Idle)) {
                 return;
             }
             if any(&fresh) {
                 self.lane_chart.evaluate_into(&p, &x, work.matrix_mut());
                 let factored = work.factor_in_place();
-                let take: Mask = std::array::from_fn(|l| fresh[l] && factored[l]);
+                let take: Mask = build(false, |l| fresh[l] && factored[l]);
                 lu.take_lanes(&work, &take);
                 for l in 0..LANES {
                     if fresh[l] {
@@ -301,12 +301,12 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
                 }
             }
             // The Taylor series at the lanes' new points, and their step sizes.
-            if lanes.iter().any(|lane| lane.stage == Stage::Series) {
-                c = series(&p, &self.direction, &self.lane_chart, &x, &lu);
+            if any(&lanes.map(|lane| lane.stage == Stage::Series)) {
+                c.compute(&p, &self.direction, &self.lane_chart, &x, &lu);
                 for (l, lane) in lanes.iter_mut().enumerate() {
                     if lane.stage == Stage::Series {
                         let (tau0, dtau) = self.path.tau(lane.t);
-                        let last = norm(&lane_of(&c[TERMS - 1], l));
+                        let last = norm(&lane_of(&c.x[TERMS - 1], l));
                         let scale = 1.0 + norm(&lane_of(&x, l));
                         let sigma = if last > 0.0 {
                             0.9 * (s.predictor_tolerance * scale / last)
@@ -347,9 +347,9 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
             if !any(&trying) {
                 continue;
             }
-            let mut x1 = horner(&c, sigma);
+            let mut x1 = horner(&c.x, sigma);
             let mut p1 = lerp_lanes(&self.target, &self.direction, &tau1);
-            let at_target: Mask = std::array::from_fn(|l| trying[l] && lanes[l].t1 == 0.0);
+            let at_target: Mask = build(false, |l| trying[l] && lanes[l].t1 == 0.0);
             if any(&at_target) {
                 p1 = select_params(&at_target, &self.target, &p1);
             }
@@ -470,13 +470,13 @@ fn rel_norms(dx: &Vec7<Lanes>, x: &Vec7<Lanes>) -> Reals {
             b[l] += xb[l];
         }
     }
-    std::array::from_fn(|l| a[l].sqrt() / (1.0 + b[l].sqrt()))
+    build(0.0, |l| a[l].sqrt() / (1.0 + b[l].sqrt()))
 }
 
 /// Lane `l` of a point.
 #[inline(always)]
 fn lane_of(v: &Vec7<Lanes>, l: usize) -> Vec7 {
-    std::array::from_fn(|k| v[k].lane(l))
+    build(Complex64::new(0.0, 0.0), |k| v[k].lane(l))
 }
 
 /// The same parameters in every lane.

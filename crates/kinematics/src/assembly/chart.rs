@@ -8,7 +8,7 @@
 // Index loops with constant bounds are the clearest form of these formulas.
 #![allow(clippy::needless_range_loop)]
 
-use super::field::{Field, Lanes};
+use super::field::{build, Field, Lanes};
 use super::study::{apply_k, dot, Params, Patch, Point, UNKNOWNS};
 use num_complex::Complex64;
 
@@ -106,8 +106,8 @@ impl<T: Field> Chart<T> {
             f[1 + i] = dot(&u, &u) - lam * ee;
             // ∂F/∂e = 2 Kᵀu − 2λe = −2 K u − 2λe (K is skew), ∂F/∂g = 4u.
             let ku = apply_k(&p.d[i], &p.s[i], &u);
-            let de: [T; 4] = std::array::from_fn(|k| (ku[k] + lam * e[k]) * -2.0);
-            let dg: [T; 4] = std::array::from_fn(|k| u[k] * 4.0);
+            let de: [T; 4] = build(T::ZERO, |k| (ku[k] + lam * e[k]) * -2.0);
+            let dg: [T; 4] = build(T::ZERO, |k| u[k] * 4.0);
             self.put_row(&mut jac[1 + i], &de, &dg);
         }
         f
@@ -129,7 +129,7 @@ impl<T: Field> Chart<T> {
 #[inline(always)]
 pub(super) fn leg_u<T: Field>(p: &Params<T>, i: usize, e: &[T; 4], g: &[T; 4]) -> [T; 4] {
     let ke = apply_k(&p.d[i], &p.s[i], e);
-    std::array::from_fn(|k| g[k] * 2.0 + ke[k])
+    build(T::ZERO, |k| g[k] * 2.0 + ke[k])
 }
 
 /// A point as a plain array.

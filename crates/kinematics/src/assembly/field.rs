@@ -223,10 +223,26 @@ impl Neg for Lanes {
     }
 }
 
+/// `[f(0), …, f(N − 1)]` with a plain loop, which is always inlined into the vector code
+/// (`std::array::from_fn` may leave a call behind, compiled without the vector
+/// instructions).
+#[inline(always)]
+pub fn build<T: Copy, const N: usize>(zero: T, mut f: impl FnMut(usize) -> T) -> [T; N] {
+    let mut a = [zero; N];
+    for (i, v) in a.iter_mut().enumerate() {
+        *v = f(i);
+    }
+    a
+}
+
 /// `true` in some lane.
 #[inline(always)]
 pub fn any(m: &Mask) -> bool {
-    m.iter().any(|&b| b)
+    let mut a = false;
+    for &b in m {
+        a |= b;
+    }
+    a
 }
 
 #[cfg(test)]

@@ -11,7 +11,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::chart::{Mat7, Vec7};
-use super::field::{any, Field, Lanes, Mask, LANES};
+use super::field::{any, build, Field, Lanes, Mask, LANES};
 use super::study::{Jacobian, Point, UNKNOWNS};
 use num_complex::Complex64;
 
@@ -183,13 +183,14 @@ fn backward<T: Field, const I: usize>(a: &Mat7<T>, y: &mut Vec7<T>) {
 
 /// [`Lu`] of one matrix per lane: the same pivots and arithmetic in each lane.
 ///
-/// Row `k` was exchanged with row `rows[k][l]` (`≥ k`) at step `k` in lane `l`;
+/// Row `k` was exchanged with row `rows[k][l]` (`≥ k`, held as a float so that it
+/// compares in the vector registers) at step `k` in lane `l`;
 /// `exchanged[k]` says whether any lane exchanged at step `k`, so that the exchanges
 /// are skipped where no lane needs them.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct LaneLu {
     a: Mat7<Lanes>,
-    rows: [[u8; LANES]; N],
+    rows: [[f64; LANES]; N],
     exchanged: [bool; N],
 }
 
@@ -198,7 +199,7 @@ impl LaneLu {
     pub fn empty() -> LaneLu {
         LaneLu {
             a: [[Lanes::ZERO; N]; N],
-            rows: [[0; LANES]; N],
+            rows: [[0.0; LANES]; N],
             exchanged: [false; N],
         }
     }
@@ -230,24 +231,23 @@ impl LaneLu {
     fn eliminate<const K: usize>(&mut self, ok: &mut Mask) {
         let a = &mut self.a;
         let mut best = a[K][K].norm_sqr();
-        let mut p = [K as u8; LANES];
+        let mut p = [K as f64; LANES];
         for i in K + 1..N {
             let v = a[i][K].norm_sqr();
             for l in 0..LANES {
-                if v[l] > best[l] {
-                    best[l] = v[l];
-                    p[l] = i as u8;
-                }
+                let larger = v[l] > best[l];
+                best[l] = if larger { v[l] } else { best[l] };
+                p[l] = if larger { i as f64 } else { p[l] };
             }
         }
         for l in 0..LANES {
-            ok[l] &= best[l] > 0.0 && best[l].is_finite();
+            ok[l] &= (best[l] > 0.0) & (best[l] < f64::INFINITY);
         }
         self.rows[K] = p;
-        self.exchanged[K] = p.iter().any(|&r| r as usize != K);
+        self.exchanged[K] = any(&build(false, |l| p[l] != K as f64));
         if self.exchanged[K] {
             for i in K + 1..N {
-                let m: Mask = std::array::from_fn(|l| p[l] as usize == i);
+                let m: Mask = build(false, |l| p[l] == i as f64);
                 if any(&m) {
                     for j in 0..N {
                         let (top, low) = (a[K][j], a[i][j]);
@@ -272,7 +272,7 @@ impl LaneLu {
                     self.rows[i][l] = other.rows[i][l];
                 }
             }
-            self.exchanged[i] = self.rows[i].iter().any(|&r| r as usize != i);
+            self.exchanged[i] = any(&build(false, |l| self.rows[i][l] != i as f64));
         }
     }
 }
@@ -284,7 +284,7 @@ impl Solve<Lanes> for LaneLu {
         for k in 0..N {
             if self.exchanged[k] {
                 for i in k + 1..N {
-                    let m: Mask = std::array::from_fn(|l| self.rows[k][l] as usize == i);
+                    let m: Mask = build(false, |l| self.rows[k][l] == i as f64);
                     if any(&m) {
                         let (top, low) = (y[k], y[i]);
                         y[k] = Lanes::select(&m, &low, &top);

@@ -17,7 +17,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::chart::{leg_u, to_array, Chart, Vec7};
-use super::field::Field;
+use super::field::{build, Field};
 use super::linalg::{Lu, Solve};
 use super::study::{apply_k, dot, Params, Patch, Point};
 
@@ -37,15 +37,61 @@ pub fn coefficients(
 }
 
 /// The series of the Study coordinates and of the legs' linear forms `u_i`, filled one
-/// order at a time.
-struct Series<T> {
-    x: [Vec7<T>; TERMS],
+/// order at a time. A series is reused from step to step: every coefficient is written
+/// before it is read, so nothing needs clearing in between.
+pub(super) struct Series<T> {
+    /// The coefficients `x₀ … x₅` in patch coordinates.
+    pub x: [Vec7<T>; TERMS],
     e: [[T; 4]; TERMS],
     g: [[T; 4]; TERMS],
     u: [[[T; 4]; TERMS]; 6],
 }
 
-/// [`coefficients`] on plain arrays, for one path or one path per lane.
+impl<T: Field> Series<T> {
+    /// A series of zeros, to be filled by [`Series::compute`].
+    pub fn new() -> Self {
+        Series {
+            x: [[T::ZERO; 7]; TERMS],
+            e: [[T::ZERO; 4]; TERMS],
+            g: [[T::ZERO; 4]; TERMS],
+            u: [[[T::ZERO; 4]; TERMS]; 6],
+        }
+    }
+
+    /// [`coefficients`] on plain arrays, for one path or one path per lane, into
+    /// `self.x`.
+    #[inline(always)]
+    pub fn compute(
+        &mut self,
+        p: &Params<T>,
+        delta: &Params<T>,
+        chart: &Chart<T>,
+        x: &Vec7<T>,
+        lu: &impl Solve<T>,
+    ) {
+        let (e0, g0) = chart.expand(x);
+        self.x[0] = *x;
+        self.e[0] = e0;
+        self.g[0] = g0;
+        for i in 0..6 {
+            self.u[i][0] = leg_u(p, i, &e0, &g0);
+        }
+        order::<T, 1>(self, p, delta, chart, lu);
+        order::<T, 2>(self, p, delta, chart, lu);
+        order::<T, 3>(self, p, delta, chart, lu);
+        if TERMS > 4 {
+            order::<T, 4>(self, p, delta, chart, lu);
+        }
+        if TERMS > 5 {
+            order::<T, 5>(self, p, delta, chart, lu);
+        }
+        if TERMS > 6 {
+            order::<T, 6>(self, p, delta, chart, lu);
+        }
+    }
+}
+
+/// [`Series::compute`] into a new series.
 #[inline(always)]
 pub(super) fn series<T: Field>(
     p: &Params<T>,
@@ -54,31 +100,8 @@ pub(super) fn series<T: Field>(
     x: &Vec7<T>,
     lu: &impl Solve<T>,
 ) -> [Vec7<T>; TERMS] {
-    let (e0, g0) = chart.expand(x);
-    let mut s = Series {
-        x: [[T::ZERO; 7]; TERMS],
-        e: [[T::ZERO; 4]; TERMS],
-        g: [[T::ZERO; 4]; TERMS],
-        u: [[[T::ZERO; 4]; TERMS]; 6],
-    };
-    s.x[0] = *x;
-    s.e[0] = e0;
-    s.g[0] = g0;
-    for i in 0..6 {
-        s.u[i][0] = leg_u(p, i, &e0, &g0);
-    }
-    order::<T, 1>(&mut s, p, delta, chart, lu);
-    order::<T, 2>(&mut s, p, delta, chart, lu);
-    order::<T, 3>(&mut s, p, delta, chart, lu);
-    if TERMS > 4 {
-        order::<T, 4>(&mut s, p, delta, chart, lu);
-    }
-    if TERMS > 5 {
-        order::<T, 5>(&mut s, p, delta, chart, lu);
-    }
-    if TERMS > 6 {
-        order::<T, 6>(&mut s, p, delta, chart, lu);
-    }
+    let mut s = Series::new();
+    s.compute(p, delta, chart, x, lu);
     s.x
 }
 
@@ -129,7 +152,7 @@ fn order<T: Field, const K: usize>(
     if K + 1 < TERMS {
         for i in 0..6 {
             let ke = apply_k(&p.d[i], &p.s[i], &ek);
-            s.u[i][K] = std::array::from_fn(|c| gk[c] * 2.0 + ke[c] + dke[i][c]);
+            s.u[i][K] = build(T::ZERO, |c| gk[c] * 2.0 + ke[c] + dke[i][c]);
         }
     }
 }
