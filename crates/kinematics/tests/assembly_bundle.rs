@@ -1,6 +1,8 @@
 //! The bundled tracker (several paths per SIMD register, on rayon's threads) against the
-//! one-path tracker: every path must end at the same point, bit for bit, after the same
-//! number of steps, whatever the instance does (finite ends, paths to infinity, failures).
+//! one-path tracker. Without fused multiply-add every path must end at the same point, bit
+//! for bit, after the same number of steps, whatever the instance does (finite ends,
+//! paths to infinity, failures); with it, every path must end the same way, finite ends
+//! at the same point to rounding.
 mod assembly_support;
 
 use assembly_support::{hexagonal_rings, leg_lengths, random_instances};
@@ -27,9 +29,25 @@ fn compare(
         .iter()
         .map(|x| track(&path, &start.patch, x, s))
         .collect();
+    let exact = TrackSettings {
+        fused_multiply_add: false,
+        ..*s
+    };
     for parallel in [false, true] {
-        let all = track_all(&path, &start.patch, &start.solutions, s, parallel);
+        let all = track_all(&path, &start.patch, &start.solutions, &exact, parallel);
         assert_eq!(all, one, "parallel: {parallel}");
+    }
+    let fused = track_all(&path, &start.patch, &start.solutions, s, true);
+    for (k, (f, o)) in fused.iter().zip(&one).enumerate() {
+        match (f, o) {
+            (PathEnd::Finite { x: a, .. }, PathEnd::Finite { x: b, .. }) => {
+                let gap = (a - b).norm() / (1.0 + b.norm());
+                assert!(gap < 1e-10, "path {k}: ends {gap:.1e} apart");
+            }
+            (PathEnd::Diverged { .. }, PathEnd::Diverged { .. }) => {}
+            (PathEnd::Failed { .. }, PathEnd::Failed { .. }) => {}
+            _ => panic!("path {k}: {f:?} fused, {o:?} one at a time"),
+        }
     }
     let mut counts = [0; 3];
     for end in &one {

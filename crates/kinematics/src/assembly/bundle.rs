@@ -5,13 +5,15 @@
 //! lane is one path with its own `t`, step size and stage; the equations, the Taylor
 //! coefficients and the Newton corrector are evaluated for all lanes together
 //! ([`Lanes`], [`LaneLu`]), and a lane that finishes takes the next path from a queue
-//! shared by the threads. Every lane performs exactly the floating-point operations of
-//! the one-path tracker, so each path ends at the same point, bit for bit, after the same
-//! steps: the bundle changes the speed, not the answer.
+//! shared by the threads. Without fused multiply-add, every lane performs exactly the
+//! floating-point operations of the one-path tracker, so each path ends at the same point,
+//! bit for bit, after the same steps: the bundle changes the speed, not the answer.
 //!
 //! On x86-64 processors with AVX2 (detected at run time) the bundle is compiled for
-//! 256-bit registers, one [`Lanes`] per register; elsewhere the same code runs with the
-//! baseline instruction set.
+//! 256-bit registers, one [`Lanes`] per register, and with fused multiply-add where the
+//! processor has it and [`TrackSettings::fused_multiply_add`] asks for it (then the ends
+//! agree with the one-path tracker's to rounding rather than bit for bit); elsewhere the
+//! same code runs with the baseline instruction set.
 
 use super::chart::{Chart, Vec7};
 use super::field::{any, build, Field, Lanes, Mask, Reals, LANES};
@@ -39,7 +41,8 @@ use std::sync::OnceLock;
 /// let start = StartSystem::builtin();
 /// let target = target_params(&base, &platform, &lengths).unwrap();
 /// let path = ParameterPath::new(&start.params, &target, gamma(0, 0));
-/// let s = TrackSettings::default();
+/// // Without fused multiply-add the bundle repeats the one-path tracker bit for bit.
+/// let s = TrackSettings { fused_multiply_add: false, ..TrackSettings::default() };
 /// let ends = track_all(&path, &start.patch, &start.solutions, &s, true);
 /// for (end, x) in ends.iter().zip(&start.solutions) {
 ///     assert_eq!(*end, track(&path, &start.patch, x, &s));
@@ -110,15 +113,15 @@ pub fn track_all_then<T: Send + Sync, F: Fn(&PathEnd) -> T + Sync>(
 }
 
 /// The paths not yet taken, and the ends of those taken with what `then` made of them.
-struct Queue<T, F> {
+struct Queue<T, G> {
     next: AtomicUsize,
     running: AtomicUsize,
     ends: Vec<OnceLock<(PathEnd, T)>>,
-    then: F,
+    then: G,
 }
 
-impl<T, F: Fn(&PathEnd) -> T> Queue<T, F> {
-    fn new(paths: usize, then: F) -> Self {
+impl<T, G: Fn(&PathEnd) -> T> Queue<T, G> {
+    fn new(paths: usize, then: G) -> Self {
         Queue {
             next: AtomicUsize::new(0),
             running: AtomicUsize::new(paths),
@@ -156,16 +159,13 @@ impl<T, F: Fn(&PathEnd) -> T> Queue<T, F> {
 }
 
 /// What the threads share: the path, the start points, the queue of paths not yet taken.
-struct Bundle<'a, T, F> {
+struct Bundle<'a, T, G> {
     path: &'a ParameterPath,
     starts: &'a [Point],
     settings: &'a TrackSettings,
     chart: Chart,
-    lane_chart: Chart<Lanes>,
-    target: Params<Lanes>,
-    direction: Params<Lanes>,
     start_params: Params,
-    queue: &'a Queue<T, F>,
+    queue: &'a Queue<T, G>,
 }
 
 /// Where a lane is in the algorithm of [`super::tracker::track`].
@@ -211,13 +211,13 @@ impl Lane {
     };
 }
 
-impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
+impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
     fn new(
         path: &'a ParameterPath,
         patch: &Patch,
         starts: &'a [Point],
         settings: &'a TrackSettings,
-        queue: &'a Queue<T, F>,
+        queue: &'a Queue<T, G>,
     ) -> Self {
         let chart = Chart::new(patch);
         Bundle {
@@ -225,9 +225,6 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
             starts,
             settings,
             chart,
-            lane_chart: chart.splat(),
-            target: splat_params(path.target()),
-            direction: splat_params(path.direction()),
             start_params: path.params_at(1.0),
             queue,
         }
@@ -236,30 +233,48 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
     /// One thread's share: paths from the queue until it is empty.
     fn work(&self) {
         #[cfg(target_arch = "x86_64")]
+        if self.settings.fused_multiply_add
+            && std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the processor has AVX2 and FMA, checked just above.
+            unsafe { self.work_fused() };
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor has AVX2, checked just above.
             unsafe { self.work_avx2() };
             return;
         }
-        self.work_lanes()
+        self.work_lanes::<false>()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn work_fused(&self) {
+        self.work_lanes::<true>()
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn work_avx2(&self) {
-        self.work_lanes()
+        self.work_lanes::<false>()
     }
 
     /// The tracker of [`super::tracker::track`], one path per lane.
     #[inline(always)]
-    fn work_lanes(&self) {
+    fn work_lanes<const F: bool>(&self) {
         let s = self.settings;
         let done = self.queue;
+        let lane_chart: Chart<Lanes<F>> = self.chart.splat();
+        let target = splat_params::<F>(self.path.target());
+        let direction = splat_params::<F>(self.path.direction());
         let mut lanes = [Lane::IDLE; LANES];
-        let mut x: Vec7<Lanes> = [Lanes::ZERO; 7];
-        let mut p = self.target;
-        let mut lu = LaneLu::empty();
-        let mut work = LaneLu::empty();
+        let mut x: Vec7<Lanes<F>> = [Lanes::ZERO; 7];
+        let mut p = target;
+        let mut lu = LaneLu::<F>::empty();
+        let mut work = LaneLu::<F>::empty();
         let mut c = Series::new();
         loop {
             // Idle lanes take the next paths.
@@ -285,7 +300,7 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
                 return;
             }
             if any(&fresh) {
-                self.lane_chart.evaluate_into(&p, &x, work.matrix_mut());
+                lane_chart.evaluate_into(&p, &x, work.matrix_mut());
                 let factored = work.factor_in_place();
                 let take: Mask = build(false, |l| fresh[l] && factored[l]);
                 lu.take_lanes(&work, &take);
@@ -302,7 +317,7 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
             }
             // The Taylor series at the lanes' new points, and their step sizes.
             if any(&lanes.map(|lane| lane.stage == Stage::Series)) {
-                c.compute(&p, &self.direction, &self.lane_chart, &x, &lu);
+                c.compute(&p, &direction, &lane_chart, &x, &lu);
                 for (l, lane) in lanes.iter_mut().enumerate() {
                     if lane.stage == Stage::Series {
                         let (tau0, dtau) = self.path.tau(lane.t);
@@ -322,8 +337,8 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
             }
             // Predict at each lane's next `t` and correct there.
             let mut trying = [false; LANES];
-            let mut sigma = Lanes::ZERO;
-            let mut tau1 = Lanes::ZERO;
+            let mut sigma = Lanes::<F>::ZERO;
+            let mut tau1 = Lanes::<F>::ZERO;
             for (l, lane) in lanes.iter_mut().enumerate() {
                 if lane.stage != Stage::Step {
                     continue;
@@ -348,20 +363,12 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
                 continue;
             }
             let mut x1 = horner(&c.x, sigma);
-            let mut p1 = lerp_lanes(&self.target, &self.direction, &tau1);
+            let mut p1 = lerp_lanes(&target, &direction, &tau1);
             let at_target: Mask = build(false, |l| trying[l] && lanes[l].t1 == 0.0);
             if any(&at_target) {
-                p1 = select_params(&at_target, &self.target, &p1);
+                p1 = select_params(&at_target, &target, &p1);
             }
-            let ok = correct(
-                &p1,
-                &self.lane_chart,
-                &mut x1,
-                &mut work,
-                &mut lu,
-                &trying,
-                s,
-            );
+            let ok = correct(&p1, &lane_chart, &mut x1, &mut work, &mut lu, &trying, s);
             for k in 0..7 {
                 x[k] = Lanes::select(&ok, &x1[k], &x[k]);
             }
@@ -403,12 +410,12 @@ impl<'a, T, F: Fn(&PathEnd) -> T> Bundle<'a, T, F> {
 /// iterations, each of which must contract. A lane that converges keeps its point in `x`
 /// and the factorization of its last Jacobian in `keep`; the others leave `keep` alone.
 #[inline(always)]
-fn correct(
-    p: &Params<Lanes>,
-    chart: &Chart<Lanes>,
-    x: &mut Vec7<Lanes>,
-    work: &mut LaneLu,
-    keep: &mut LaneLu,
+fn correct<const F: bool>(
+    p: &Params<Lanes<F>>,
+    chart: &Chart<Lanes<F>>,
+    x: &mut Vec7<Lanes<F>>,
+    work: &mut LaneLu<F>,
+    keep: &mut LaneLu<F>,
     trying: &Mask,
     s: &TrackSettings,
 ) -> Mask {
@@ -461,7 +468,7 @@ fn correct(
 
 /// `|dx| / (1 + |x|)` per lane, summed in the order of [`super::tracker`]'s norms.
 #[inline(always)]
-fn rel_norms(dx: &Vec7<Lanes>, x: &Vec7<Lanes>) -> Reals {
+fn rel_norms<const F: bool>(dx: &Vec7<Lanes<F>>, x: &Vec7<Lanes<F>>) -> Reals {
     let (mut a, mut b) = ([0.0; LANES], [0.0; LANES]);
     for k in 0..7 {
         let (da, xb) = (dx[k].norm_sqr(), x[k].norm_sqr());
@@ -475,12 +482,12 @@ fn rel_norms(dx: &Vec7<Lanes>, x: &Vec7<Lanes>) -> Reals {
 
 /// Lane `l` of a point.
 #[inline(always)]
-fn lane_of(v: &Vec7<Lanes>, l: usize) -> Vec7 {
+fn lane_of<const F: bool>(v: &Vec7<Lanes<F>>, l: usize) -> Vec7 {
     build(Complex64::new(0.0, 0.0), |k| v[k].lane(l))
 }
 
 /// The same parameters in every lane.
-fn splat_params(p: &Params) -> Params<Lanes> {
+fn splat_params<const F: bool>(p: &Params) -> Params<Lanes<F>> {
     Params {
         d: p.d.map(|v| v.map(Lanes::splat)),
         s: p.s.map(|v| v.map(Lanes::splat)),
@@ -489,7 +496,7 @@ fn splat_params(p: &Params) -> Params<Lanes> {
 }
 
 /// Sets lane `l` of `p` to `q`.
-fn set_params_lane(p: &mut Params<Lanes>, l: usize, q: &Params) {
+fn set_params_lane<const F: bool>(p: &mut Params<Lanes<F>>, l: usize, q: &Params) {
     for i in 0..6 {
         for k in 0..3 {
             p.d[i][k].set_lane(l, q.d[i][k]);
@@ -501,21 +508,29 @@ fn set_params_lane(p: &mut Params<Lanes>, l: usize, q: &Params) {
 
 /// `target + τ direction` with one `τ` per lane (as [`ParameterPath::params_at`]).
 #[inline(always)]
-fn lerp_lanes(target: &Params<Lanes>, direction: &Params<Lanes>, tau: &Lanes) -> Params<Lanes> {
+fn lerp_lanes<const F: bool>(
+    target: &Params<Lanes<F>>,
+    direction: &Params<Lanes<F>>,
+    tau: &Lanes<F>,
+) -> Params<Lanes<F>> {
     let mut p = *target;
     for i in 0..6 {
         for k in 0..3 {
-            p.d[i][k] += *tau * direction.d[i][k];
-            p.s[i][k] += *tau * direction.s[i][k];
+            p.d[i][k] = p.d[i][k].mul_add(*tau, direction.d[i][k]);
+            p.s[i][k] = p.s[i][k].mul_add(*tau, direction.s[i][k]);
         }
-        p.lambda[i] += *tau * direction.lambda[i];
+        p.lambda[i] = p.lambda[i].mul_add(*tau, direction.lambda[i]);
     }
     p
 }
 
 /// `if m { a } else { b }` per lane, for every parameter.
 #[inline(always)]
-fn select_params(m: &Mask, a: &Params<Lanes>, b: &Params<Lanes>) -> Params<Lanes> {
+fn select_params<const F: bool>(
+    m: &Mask,
+    a: &Params<Lanes<F>>,
+    b: &Params<Lanes<F>>,
+) -> Params<Lanes<F>> {
     let mut p = *b;
     for i in 0..6 {
         for k in 0..3 {

@@ -3,9 +3,12 @@
 //!
 //! The equations, their Jacobian, the Taylor coefficients and the triangular solves are
 //! written once, generic over [`Field`]. With `Complex64` they track one path; with
-//! [`Lanes`] they track [`LANES`] paths at once, each lane doing exactly the floating-point
-//! operations of the one-path code in the same order (same formulas as `num_complex`, no
-//! fused multiply-add), so that a lane's results equal the one-path tracker's bit for bit.
+//! [`Lanes`] they track [`LANES`] paths at once. `Lanes<false>` does in each lane exactly
+//! the floating-point operations of the one-path code in the same order (the formulas of
+//! `num_complex`), so that a lane's results equal the one-path tracker's bit for bit.
+//! `Lanes<true>` fuses each product with the sum it feeds (`a b + c` rounded once, for
+//! processors with fused multiply-add): fewer instructions and, if anything, smaller
+//! rounding errors, but no longer the same bits.
 
 // Lane loops with constant bounds are the form the compiler turns into vector code.
 #![allow(clippy::needless_range_loop)]
@@ -27,6 +30,18 @@ pub trait Field:
 {
     /// `0`.
     const ZERO: Self;
+
+    /// `self + a b`.
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        self + a * b
+    }
+
+    /// `self − a b`.
+    #[inline(always)]
+    fn mul_sub(self, a: Self, b: Self) -> Self {
+        self - a * b
+    }
 }
 
 impl Field for Complex64 {
@@ -43,13 +58,14 @@ pub type Mask = [bool; LANES];
 pub type Reals = [f64; LANES];
 
 /// [`LANES`] complex numbers, real and imaginary parts in separate arrays so that a
-/// complex product is four vector multiplications and two additions.
+/// complex product is four vector multiplications and two additions (two multiplications
+/// and two fused multiply-adds when `FUSED`).
 ///
 /// ```
 /// use num_complex::Complex64;
 /// use stewart_kinematics::assembly::field::Lanes;
-/// let a = Lanes::from_fn(|l| Complex64::new(l as f64, 1.0));
-/// let b = Lanes::splat(Complex64::new(0.5, -2.0));
+/// let a: Lanes = Lanes::from_fn(|l| Complex64::new(l as f64, 1.0));
+/// let b: Lanes = Lanes::splat(Complex64::new(0.5, -2.0));
 /// let c = a * b;
 /// for l in 0..4 {
 ///     assert_eq!(c.lane(l), a.lane(l) * b.lane(l));
@@ -57,17 +73,17 @@ pub type Reals = [f64; LANES];
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(32))]
-pub struct Lanes {
+pub struct Lanes<const FUSED: bool = false> {
     /// Real parts.
     pub re: Reals,
     /// Imaginary parts.
     pub im: Reals,
 }
 
-impl Lanes {
+impl<const FUSED: bool> Lanes<FUSED> {
     /// The same number in every lane.
     #[inline(always)]
-    pub fn splat(z: Complex64) -> Lanes {
+    pub fn splat(z: Complex64) -> Self {
         Lanes {
             re: [z.re; LANES],
             im: [z.im; LANES],
@@ -76,8 +92,8 @@ impl Lanes {
 
     /// Lane `l` is `f(l)`.
     #[inline(always)]
-    pub fn from_fn(mut f: impl FnMut(usize) -> Complex64) -> Lanes {
-        let mut z = Lanes::ZERO;
+    pub fn from_fn(mut f: impl FnMut(usize) -> Complex64) -> Self {
+        let mut z = Self::ZERO;
         for l in 0..LANES {
             z.set_lane(l, f(l));
         }
@@ -109,7 +125,7 @@ impl Lanes {
 
     /// The complex conjugate divided by a real number per lane, `z̄ / d`.
     #[inline(always)]
-    pub fn conj_div(&self, d: &Reals) -> Lanes {
+    pub fn conj_div(&self, d: &Reals) -> Self {
         let mut z = *self;
         for l in 0..LANES {
             z.re[l] /= d[l];
@@ -120,7 +136,7 @@ impl Lanes {
 
     /// `if m { a } else { b }` per lane.
     #[inline(always)]
-    pub fn select(m: &Mask, a: &Lanes, b: &Lanes) -> Lanes {
+    pub fn select(m: &Mask, a: &Self, b: &Self) -> Self {
         let mut z = *b;
         for l in 0..LANES {
             if m[l] {
@@ -132,34 +148,60 @@ impl Lanes {
     }
 }
 
-impl Field for Lanes {
+impl<const FUSED: bool> Field for Lanes<FUSED> {
     const ZERO: Self = Lanes {
         re: [0.0; LANES],
         im: [0.0; LANES],
     };
+
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        if !FUSED {
+            return self + a * b;
+        }
+        let mut z = self;
+        for l in 0..LANES {
+            z.re[l] = (-a.im[l]).mul_add(b.im[l], a.re[l].mul_add(b.re[l], self.re[l]));
+            z.im[l] = a.im[l].mul_add(b.re[l], a.re[l].mul_add(b.im[l], self.im[l]));
+        }
+        z
+    }
+
+    #[inline(always)]
+    fn mul_sub(self, a: Self, b: Self) -> Self {
+        if !FUSED {
+            return self - a * b;
+        }
+        let mut z = self;
+        for l in 0..LANES {
+            z.re[l] = a.im[l].mul_add(b.im[l], (-a.re[l]).mul_add(b.re[l], self.re[l]));
+            z.im[l] = (-a.im[l]).mul_add(b.re[l], (-a.re[l]).mul_add(b.im[l], self.im[l]));
+        }
+        z
+    }
 }
 
-impl Add for Lanes {
-    type Output = Lanes;
+impl<const FUSED: bool> Add for Lanes<FUSED> {
+    type Output = Self;
     #[inline(always)]
-    fn add(mut self, o: Lanes) -> Lanes {
+    fn add(mut self, o: Self) -> Self {
         self += o;
         self
     }
 }
 
-impl Sub for Lanes {
-    type Output = Lanes;
+impl<const FUSED: bool> Sub for Lanes<FUSED> {
+    type Output = Self;
     #[inline(always)]
-    fn sub(mut self, o: Lanes) -> Lanes {
+    fn sub(mut self, o: Self) -> Self {
         self -= o;
         self
     }
 }
 
-impl AddAssign for Lanes {
+impl<const FUSED: bool> AddAssign for Lanes<FUSED> {
     #[inline(always)]
-    fn add_assign(&mut self, o: Lanes) {
+    fn add_assign(&mut self, o: Self) {
         for l in 0..LANES {
             self.re[l] += o.re[l];
             self.im[l] += o.im[l];
@@ -167,9 +209,9 @@ impl AddAssign for Lanes {
     }
 }
 
-impl SubAssign for Lanes {
+impl<const FUSED: bool> SubAssign for Lanes<FUSED> {
     #[inline(always)]
-    fn sub_assign(&mut self, o: Lanes) {
+    fn sub_assign(&mut self, o: Self) {
         for l in 0..LANES {
             self.re[l] -= o.re[l];
             self.im[l] -= o.im[l];
@@ -177,30 +219,35 @@ impl SubAssign for Lanes {
     }
 }
 
-impl Mul for Lanes {
-    type Output = Lanes;
+impl<const FUSED: bool> Mul for Lanes<FUSED> {
+    type Output = Self;
     /// `(a + ib)(c + id) = (ac − bd) + i(ad + bc)`, as `num_complex`.
     #[inline(always)]
-    fn mul(self, o: Lanes) -> Lanes {
-        let mut z = Lanes::ZERO;
+    fn mul(self, o: Self) -> Self {
+        let mut z = Self::ZERO;
         for l in 0..LANES {
-            z.re[l] = self.re[l] * o.re[l] - self.im[l] * o.im[l];
-            z.im[l] = self.re[l] * o.im[l] + self.im[l] * o.re[l];
+            if FUSED {
+                z.re[l] = self.re[l].mul_add(o.re[l], -(self.im[l] * o.im[l]));
+                z.im[l] = self.re[l].mul_add(o.im[l], self.im[l] * o.re[l]);
+            } else {
+                z.re[l] = self.re[l] * o.re[l] - self.im[l] * o.im[l];
+                z.im[l] = self.re[l] * o.im[l] + self.im[l] * o.re[l];
+            }
         }
         z
     }
 }
 
-impl Mul<f64> for Lanes {
-    type Output = Lanes;
+impl<const FUSED: bool> Mul<f64> for Lanes<FUSED> {
+    type Output = Self;
     #[inline(always)]
-    fn mul(mut self, k: f64) -> Lanes {
+    fn mul(mut self, k: f64) -> Self {
         self *= k;
         self
     }
 }
 
-impl MulAssign<f64> for Lanes {
+impl<const FUSED: bool> MulAssign<f64> for Lanes<FUSED> {
     #[inline(always)]
     fn mul_assign(&mut self, k: f64) {
         for l in 0..LANES {
@@ -210,10 +257,10 @@ impl MulAssign<f64> for Lanes {
     }
 }
 
-impl Neg for Lanes {
-    type Output = Lanes;
+impl<const FUSED: bool> Neg for Lanes<FUSED> {
+    type Output = Self;
     #[inline(always)]
-    fn neg(self) -> Lanes {
+    fn neg(self) -> Self {
         let mut z = self;
         for l in 0..LANES {
             z.re[l] = -z.re[l];
@@ -255,7 +302,7 @@ mod tests {
     }
 
     fn lanes() -> impl Strategy<Value = Lanes> {
-        proptest::array::uniform4(c()).prop_map(|z| Lanes::from_fn(|l| z[l]))
+        proptest::array::uniform4(c()).prop_map(|z| Lanes::<false>::from_fn(|l| z[l]))
     }
 
     proptest! {
@@ -272,14 +319,31 @@ mod tests {
                 prop_assert_eq!(a.norm_sqr()[l], x.norm_sqr());
                 let d = y.norm_sqr();
                 prop_assert_eq!(a.conj_div(&b.norm_sqr()).lane(l), x.conj() / d);
+                prop_assert_eq!(a.mul_add(b, a).lane(l), x + y * x);
+                prop_assert_eq!(a.mul_sub(b, a).lane(l), x - y * x);
+            }
+        }
+
+        /// The fused lanes round each result once: they differ from the plain products
+        /// by no more than the plain products' own rounding.
+        #[test]
+        fn fused_lanes_agree_with_plain_products(a in lanes(), b in lanes(), c in lanes()) {
+            let f = |z: Lanes| Lanes::<true> { re: z.re, im: z.im };
+            let (fa, fb, fc) = (f(a), f(b), f(c));
+            for l in 0..LANES {
+                let (x, y, z) = (a.lane(l), b.lane(l), c.lane(l));
+                let bound = 4.0 * f64::EPSILON * (x.norm() * y.norm() + z.norm());
+                prop_assert!(((fa * fb).lane(l) - x * y).norm() <= bound);
+                prop_assert!((fc.mul_add(fa, fb).lane(l) - (z + x * y)).norm() <= bound);
+                prop_assert!((fc.mul_sub(fa, fb).lane(l) - (z - x * y)).norm() <= bound);
             }
         }
     }
 
     #[test]
     fn select_takes_lanes_by_mask() {
-        let a = Lanes::splat(Complex64::new(1.0, 2.0));
-        let b = Lanes::splat(Complex64::new(3.0, 4.0));
+        let a: Lanes = Lanes::splat(Complex64::new(1.0, 2.0));
+        let b: Lanes = Lanes::splat(Complex64::new(3.0, 4.0));
         let m = [true, false, false, true];
         let z = Lanes::select(&m, &a, &b);
         assert_eq!(z.lane(0), a.lane(0));

@@ -138,7 +138,7 @@ fn update<T: Field, const K: usize>(a: &mut Mat7<T>, inv: T) {
         let f = a[i][K] * inv;
         a[i][K] = f;
         for j in K + 1..N {
-            a[i][j] -= f * pivot[j];
+            a[i][j] = a[i][j].mul_sub(f, pivot[j]);
         }
     }
 }
@@ -166,7 +166,7 @@ fn substitute<T: Field>(a: &Mat7<T>, y: &mut Vec7<T>) {
 fn forward<T: Field, const I: usize>(a: &Mat7<T>, y: &mut Vec7<T>) {
     let mut s = y[I];
     for j in 0..I {
-        s -= a[I][j] * y[j];
+        s = s.mul_sub(a[I][j], y[j]);
     }
     y[I] = s;
 }
@@ -176,7 +176,7 @@ fn forward<T: Field, const I: usize>(a: &Mat7<T>, y: &mut Vec7<T>) {
 fn backward<T: Field, const I: usize>(a: &Mat7<T>, y: &mut Vec7<T>) {
     let mut s = y[I];
     for j in I + 1..N {
-        s -= a[I][j] * y[j];
+        s = s.mul_sub(a[I][j], y[j]);
     }
     y[I] = s * a[I][I];
 }
@@ -188,15 +188,15 @@ fn backward<T: Field, const I: usize>(a: &Mat7<T>, y: &mut Vec7<T>) {
 /// `exchanged[k]` says whether any lane exchanged at step `k`, so that the exchanges
 /// are skipped where no lane needs them.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct LaneLu {
-    a: Mat7<Lanes>,
+pub(super) struct LaneLu<const FUSED: bool = false> {
+    a: Mat7<Lanes<FUSED>>,
     rows: [[f64; LANES]; N],
     exchanged: [bool; N],
 }
 
-impl LaneLu {
+impl<const FUSED: bool> LaneLu<FUSED> {
     /// A factorization of the zero matrix, to be overwritten.
-    pub fn empty() -> LaneLu {
+    pub fn empty() -> Self {
         LaneLu {
             a: [[Lanes::ZERO; N]; N],
             rows: [[0.0; LANES]; N],
@@ -206,7 +206,7 @@ impl LaneLu {
 
     /// The stored matrices, to write new ones into before [`LaneLu::factor_in_place`].
     #[inline(always)]
-    pub fn matrix_mut(&mut self) -> &mut Mat7<Lanes> {
+    pub fn matrix_mut(&mut self) -> &mut Mat7<Lanes<FUSED>> {
         &mut self.a
     }
 
@@ -262,7 +262,7 @@ impl LaneLu {
 
     /// Copies the factorizations of the lanes in `m` from `other`.
     #[inline(always)]
-    pub fn take_lanes(&mut self, other: &LaneLu, m: &Mask) {
+    pub fn take_lanes(&mut self, other: &Self, m: &Mask) {
         for i in 0..N {
             for j in 0..N {
                 self.a[i][j] = Lanes::select(m, &other.a[i][j], &self.a[i][j]);
@@ -277,9 +277,9 @@ impl LaneLu {
     }
 }
 
-impl Solve<Lanes> for LaneLu {
+impl<const FUSED: bool> Solve<Lanes<FUSED>> for LaneLu<FUSED> {
     #[inline(always)]
-    fn solve_array(&self, b: &Vec7<Lanes>) -> Vec7<Lanes> {
+    fn solve_array(&self, b: &Vec7<Lanes<FUSED>>) -> Vec7<Lanes<FUSED>> {
         let mut y = *b;
         for k in 0..N {
             if self.exchanged[k] {
@@ -332,7 +332,7 @@ mod tests {
                 m
             });
             let b: [Vec7; LANES] = std::array::from_fn(|_| std::array::from_fn(|_| c(&mut rng)));
-            let mut lanes = LaneLu::empty();
+            let mut lanes = LaneLu::<false>::empty();
             for i in 0..N {
                 for j in 0..N {
                     lanes.matrix_mut()[i][j] = Lanes::from_fn(|l| mats[l][i][j]);

@@ -140,11 +140,12 @@ fn order<T: Field, const K: usize>(
     let mut dke = [[T::ZERO; 4]; 6];
     for i in 0..6 {
         dke[i] = apply_k(&delta.d[i], &delta.s[i], &s.e[K - 1]);
-        r[1 + i] = dot(&s.u[i][0], &dke[i]) * 2.0 + self_convolution(&s.u[i], 1, K)
-            - p.lambda[i] * ee_inner
-            - delta.lambda[i] * ee_prev;
+        r[1 + i] = (dot(&s.u[i][0], &dke[i]) * 2.0 + self_convolution(&s.u[i], 1, K))
+            .mul_sub(p.lambda[i], ee_inner)
+            .mul_sub(delta.lambda[i], ee_prev);
     }
-    let y = lu.solve_array(&r).map(|v| -v);
+    let y = lu.solve_array(&r);
+    let y = build(T::ZERO, |k| -y[k]);
     s.x[K] = y;
     let (ek, gk) = chart.expand_linear(&y);
     s.e[K] = ek;

@@ -41,6 +41,9 @@ pub struct TrackSettings {
     /// Paths that stop at `t` below this may be declared to go to infinity; earlier stops
     /// are failures.
     pub infinity_zone: f64,
+    /// Lets [`super::bundle::track_all`] use fused multiply-add where the processor has it
+    /// (faster; the ends then agree with [`track`]'s to rounding instead of bit for bit).
+    pub fused_multiply_add: bool,
 }
 
 impl Default for TrackSettings {
@@ -55,6 +58,7 @@ impl Default for TrackSettings {
             divergence_bound: 1e8,
             infinity_ratio: 1e-2,
             infinity_zone: 1e-4,
+            fused_multiply_add: true,
         }
     }
 }
@@ -142,7 +146,7 @@ pub(super) fn horner<T: Field>(c: &[Vec7<T>; TERMS], sigma: T) -> Vec7<T> {
     let mut x = c[TERMS - 1];
     for k in (0..TERMS - 1).rev() {
         for (xi, ci) in x.iter_mut().zip(c[k].iter()) {
-            *xi = *xi * sigma + *ci;
+            *xi = ci.mul_add(*xi, sigma);
         }
     }
     x
