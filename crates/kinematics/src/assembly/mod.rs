@@ -46,7 +46,8 @@
 //! * **Tracking** ([`tracker`], [`taylor`]). A fifth-order Taylor predictor whose
 //!   coefficients come exactly from the equations' structure, and a Newton corrector that
 //!   must contract, with an adaptive step; fixed-size complex arithmetic, no allocation per
-//!   step. The 40 paths run on rayon's pool.
+//!   step. The 40 paths run four at a time in SIMD lanes ([`bundle`], [`field`]), on the
+//!   calling thread and rayon's pool, which share a queue of paths.
 //! * **Checks.** The endpoints must be 40 distinct finite points. When a path fails or two
 //!   paths end on the same point (a path jumped), the whole homotopy is run again with a new
 //!   `γ` and the endpoint sets are merged, up to [`AllOptions::max_attempts`] runs.
