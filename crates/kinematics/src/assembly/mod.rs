@@ -64,9 +64,19 @@
 //! too: the paths of the missing solutions go to infinity and are counted in
 //! [`AllSolutions::paths_diverged`]. Geometries whose modes form a continuum are refused
 //! with a typed error: all joints of a ring on one line ([`AssemblyError::CollinearJoints`]),
-//! two legs between the same pair of joints ([`AssemblyError::DuplicateLeg`]). Exactly
-//! singular poses (a double solution) are limits the tracker cannot resolve: they show up
-//! in [`AllSolutions::paths_failed`].
+//! two legs between the same pair of joints ([`AssemblyError::DuplicateLeg`]).
+//!
+//! # Singular poses
+//!
+//! Leg lengths of a pose on the singularity surface (`det J = 0`, a fold: two modes
+//! coincide) make a double solution. The leg lengths then fix the pose only to about the
+//! square root of their own accuracy, and that is what comes out: the singular pose among
+//! the real modes, within about `1e-7` of the size of the robot, met to the residual
+//! tolerance and with a condition number of `1e7` or more, sometimes as two modes that
+//! close together (test `a_singular_pose_is_found_to_the_accuracy_a_double_root_allows`).
+//! When the two paths end on the same point, [`AllSolutions::finite_solutions`] counts it
+//! once (39). Solutions of higher multiplicity, where the tracker's Newton corrector cannot
+//! contract, end as [`AllSolutions::paths_failed`].
 //!
 //! # Regenerating the start system
 //!
