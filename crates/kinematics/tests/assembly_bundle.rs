@@ -107,3 +107,36 @@ fn failed_paths_end_identically() {
     let counts = compare(&base, &platform, &lengths, &TrackSettings::default(), 0);
     assert!(counts[2] > 0, "{counts:?}");
 }
+
+#[test]
+fn a_panic_on_a_helper_thread_surfaces_instead_of_hanging() {
+    // The calling thread waits for the paths the pool's threads hold; if one of those
+    // threads panics, the wait must end and the panic reach the caller. (Without that, this
+    // test hangs.) The caller dawdles over its ends so that a helper surely takes paths.
+    use stewart_kinematics::assembly::bundle::track_all_then;
+    let (base, platform, lengths) = dietmaier();
+    let start = StartSystem::builtin();
+    let target = target_params(&base, &platform, &lengths).expect("valid instance");
+    let path = ParameterPath::new(&start.params, &target, gamma(0, 0));
+    let caller = std::thread::current().id();
+    let helped = std::sync::atomic::AtomicBool::new(false);
+    let outcome = std::panic::catch_unwind(|| {
+        track_all_then(
+            &path,
+            &start.patch,
+            &start.solutions,
+            &TrackSettings::default(),
+            true,
+            |_| {
+                if std::thread::current().id() == caller {
+                    std::thread::sleep(std::time::Duration::from_millis(5));
+                } else {
+                    helped.store(true, std::sync::atomic::Ordering::Relaxed);
+                    panic!("an end on a helper thread");
+                }
+            },
+        )
+    });
+    assert!(helped.load(std::sync::atomic::Ordering::Relaxed));
+    assert!(outcome.is_err());
+}

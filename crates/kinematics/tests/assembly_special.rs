@@ -169,7 +169,12 @@ fn continua_are_refused() {
 fn singular_pose(inst: &assembly_support::Instance) -> Option<Isometry3<f64>> {
     let dir = Vector6::new(0.3, -0.2, 0.5, 0.7, -0.4, 0.2).normalize() * inst.scale;
     let det = |s: f64| {
-        leg_jacobian(&inst.base, &inst.platform, &displace(&inst.pose, &(dir * s))).determinant()
+        leg_jacobian(
+            &inst.base,
+            &inst.platform,
+            &displace(&inst.pose, &(dir * s)),
+        )
+        .determinant()
     };
     let d0 = det(0.0).signum();
     let s1 = (1..400)
@@ -211,8 +216,15 @@ fn a_singular_pose_is_found_to_the_accuracy_a_double_root_allows() {
             })
             .expect("real modes");
         let gap = pose_distance(&nearest.pose, &pose, inst.scale) / inst.scale;
-        assert!(gap < 1e-6, "nearest mode {gap:.1e} (relative) from the singular pose");
-        assert!(nearest.condition_number > 1e7, "{}", nearest.condition_number);
+        assert!(
+            gap < 1e-6,
+            "nearest mode {gap:.1e} (relative) from the singular pose"
+        );
+        assert!(
+            nearest.condition_number > 1e7,
+            "{}",
+            nearest.condition_number
+        );
         for m in &all.real {
             assert!(ik_residual(&inst.base, &inst.platform, &lengths, &m.pose) <= 1e-12);
         }

@@ -23,7 +23,7 @@ use super::study::{Params, Patch, Point};
 use super::taylor::{Series, TERMS};
 use super::tracker::{horner, norm, refine_array, stopped, PathEnd, TrackSettings};
 use num_complex::Complex64;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::OnceLock;
 
 /// Tracks every start solution in `starts` (at `t = 1` of `path`, in `patch` coordinates)
@@ -116,8 +116,21 @@ pub fn track_all_then<T: Send + Sync, F: Fn(&PathEnd) -> T + Sync>(
 struct Queue<T, G> {
     next: AtomicUsize,
     running: AtomicUsize,
+    /// Set when a thread unwinds from a panic, so that nobody waits for its paths.
+    abandoned: AtomicBool,
     ends: Vec<OnceLock<(PathEnd, T)>>,
     then: G,
+}
+
+/// Marks the queue abandoned if the thread holding it unwinds.
+struct Abandon<'q>(&'q AtomicBool);
+
+impl Drop for Abandon<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.0.store(true, Ordering::Release);
+        }
+    }
 }
 
 impl<T, G: Fn(&PathEnd) -> T> Queue<T, G> {
@@ -125,6 +138,7 @@ impl<T, G: Fn(&PathEnd) -> T> Queue<T, G> {
         Queue {
             next: AtomicUsize::new(0),
             running: AtomicUsize::new(paths),
+            abandoned: AtomicBool::new(false),
             ends: (0..paths).map(|_| OnceLock::new()).collect(),
             then,
         }
@@ -143,9 +157,10 @@ impl<T, G: Fn(&PathEnd) -> T> Queue<T, G> {
         self.running.fetch_sub(1, Ordering::Release);
     }
 
-    /// Waits until every path has ended (the other threads are finishing their last ones).
+    /// Waits until every path has ended (the other threads are finishing their last ones),
+    /// or a thread gave up by panicking (the panic then surfaces at the end of the scope).
     fn wait(&self) {
-        while self.running.load(Ordering::Acquire) > 0 {
+        while self.running.load(Ordering::Acquire) > 0 && !self.abandoned.load(Ordering::Acquire) {
             std::thread::yield_now();
         }
     }
@@ -232,6 +247,7 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
 
     /// One thread's share: paths from the queue until it is empty.
     fn work(&self) {
+        let _unwinding = Abandon(&self.queue.abandoned);
         #[cfg(target_arch = "x86_64")]
         if self.settings.fused_multiply_add
             && std::arch::is_x86_feature_detected!("avx2")
@@ -276,11 +292,13 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
         let mut lu = LaneLu::<F>::empty();
         let mut work = LaneLu::<F>::empty();
         let mut c = Series::new();
+        // The queue is empty: stop asking it (the other threads would share the cache line).
+        let mut drained = false;
         loop {
             // Idle lanes take the next paths.
             let mut fresh = [false; LANES];
             for (l, lane) in lanes.iter_mut().enumerate() {
-                if lane.stage == Stage::Idle {
+                if lane.stage == Stage::Idle && !drained {
                     if let Some(i) = self.queue.take() {
                         *lane = Lane {
                             stage: Stage::Fresh,
@@ -293,6 +311,8 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
                         }
                         set_params_lane(&mut p, l, &self.start_params);
                         fresh[l] = true;
+                    } else {
+                        drained = true;
                     }
                 }
             }
