@@ -216,12 +216,12 @@ fn runs_too_large_to_allocate_are_refused_with_exit_2() {
         (
             builtin.replace("max_frequency_hz = 2.0", "max_frequency_hz = 1e9"),
             vec![],
-            "wind.max_frequency_hz = 1000000000 would need",
+            "wind.max_frequency_hz = 1e9 would need",
         ),
         (
             builtin.replace("latency_s = 0.03", "latency_s = 1e12"),
             vec![],
-            "sensor.latency_s = 1000000000000 must not exceed the run's duration",
+            "sensor.latency_s = 1e12 must not exceed the run's duration",
         ),
         (
             builtin

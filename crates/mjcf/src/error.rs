@@ -9,7 +9,7 @@ use thiserror::Error;
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum MjcfError {
     /// A number outside the range it must lie in.
-    #[error("{field} = {value} {why}")]
+    #[error("{field} = {} {why}", stewart_kinematics::fmt::number(*value))]
     Invalid {
         /// The input that holds the value, e.g. `platform.mass`.
         field: String,

@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum SuspensionError {
     /// A scenario value out of range; `field` names it as in the scenario file.
-    #[error("{field} = {value} {why}")]
+    #[error("{field} = {} {why}", stewart_kinematics::fmt::number(*value))]
     Invalid {
         /// Dotted name of the offending field, e.g. `wind.mean_speed`.
         field: String,

@@ -82,13 +82,13 @@ fn runs_that_would_allocate_too_much_name_their_field() {
     let mut s = common::reference();
     s.wind.max_frequency_hz = 1e9;
     let m = run(&s, 600.0);
-    assert!(m.starts_with("wind.max_frequency_hz = 1000000000 "), "{m}");
+    assert!(m.starts_with("wind.max_frequency_hz = 1e9 "), "{m}");
     let mut s = common::reference();
     s.sensor.latency_s = 1e12;
     let m = run(&s, 600.0);
     assert!(
         m.starts_with(
-            "sensor.latency_s = 1000000000000 must not exceed the run's duration (600 s)"
+            "sensor.latency_s = 1e12 must not exceed the run's duration (600 s)"
         ),
         "{m}"
     );

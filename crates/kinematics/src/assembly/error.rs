@@ -12,7 +12,7 @@ pub enum AssemblyError {
         index: usize,
     },
     /// A leg length is zero or negative.
-    #[error("lengths[{index}] = {value} must be > 0")]
+    #[error("lengths[{index}] = {} must be > 0", crate::fmt::number(*value))]
     NonPositiveLength {
         /// Leg index, 0–5.
         index: usize,
@@ -48,7 +48,7 @@ pub enum AssemblyError {
         field: &'static str,
     },
     /// An option is out of range.
-    #[error("option {field} = {value} {why}")]
+    #[error("option {field} = {} {why}", crate::fmt::number(*value))]
     InvalidOption {
         /// The option's name.
         field: &'static str,
