@@ -358,3 +358,29 @@ fn fast_determinant_equals_dense_determinant() {
         / model.determinant(&model.initial_q(&regular).unwrap());
     assert!(ratio.abs() < 1e-12, "{ratio}");
 }
+
+/// The scaled condition number is the same for a robot and its scaled copies, so the
+/// threshold means the same for a robot of millimetres as for one of kilometres; the
+/// unscaled one is not (a millimetre-sized copy would be flagged at home).
+#[test]
+fn scaled_condition_number_does_not_depend_on_the_size() {
+    let reference = {
+        let m = model();
+        m.singularity(&m.initial_q(&pose(0.0, 0.0, 0.5, 0.0, 0.0, 0.3)).unwrap())
+    };
+    for scale in [1e-3, 10.0, 1e3] {
+        let (base, platform) = layout();
+        let copy = CprModel::new(&base.map(|a| a * scale), &platform.map(|b| b * scale)).unwrap();
+        let q = copy
+            .initial_q(&pose(0.0, 0.0, 0.5 * scale, 0.0, 0.0, 0.3))
+            .unwrap();
+        let m = copy.singularity(&q);
+        let gap = (m.scaled_condition_number / reference.scaled_condition_number - 1.0).abs();
+        assert!(gap < 1e-9, "scale {scale}: {gap:.1e}");
+        assert!(!m.is_near_singular(SINGULAR_CONDITION), "scale {scale}");
+        assert!(
+            (m.condition_number / reference.condition_number - 1.0).abs() > 0.5,
+            "scale {scale}: the unscaled measure should change"
+        );
+    }
+}

@@ -87,9 +87,7 @@ fn runs_that_would_allocate_too_much_name_their_field() {
     s.sensor.latency_s = 1e12;
     let m = run(&s, 600.0);
     assert!(
-        m.starts_with(
-            "sensor.latency_s = 1e12 must not exceed the run's duration (600 s)"
-        ),
+        m.starts_with("sensor.latency_s = 1e12 must not exceed the run's duration (600 s)"),
         "{m}"
     );
     let mut s = common::reference();

@@ -7,19 +7,22 @@ use super::equations::{leg_equations, ring_normalization, Ring, DRIVER_ROWS, N, 
 use super::model::CprModel;
 use super::schur::{eliminate_leg, leg_determinant};
 
-/// Condition number of `φ_q` above which a configuration counts as near-singular
+/// Scaled condition number of `φ_q` ([`SingularityMeasure::scaled_condition_number`])
+/// above which a configuration counts as near-singular
 /// ([`SingularityMeasure::is_near_singular`]). It grows as the inverse of the distance to
 /// a singularity. For the hexagonal reference robot (rings 0.30 m / 0.25 m, joint pairs
-/// ±0.2 rad, ring 2 at 0.5 m) it is 29 at home, 4.6·10² at 4° of yaw from the 90°
-/// singularity, 3.1·10³ at 0.6° and 3.3·10⁴ at 1 mrad; with both rings in one plane it is
-/// 2.6·10³ at 1 mm above it. 10⁴ thus flags about 3 mrad from that singularity.
+/// ±0.2 rad, ring 2 at 0.5 m) it is 94 at home, 1.0·10³ at 4° of yaw from the 90°
+/// singularity, 6.8·10³ at 0.6°, 2.4·10⁴ at 3 mrad and 7.1·10⁴ at 1 mrad; with both rings
+/// in one plane it is 2.4·10³ at 1 mm above it. 2·10⁴ thus flags about 3.5 mrad from that
+/// singularity — and the same configurations of any scaled copy of the robot, in any unit
+/// of length.
 ///
-/// `φ_q` mixes rows in metres (joint coincidences, drivers) with dimensionless ones (Euler
-/// normalizations, perpendicularity) and columns in metres with Euler-parameter columns,
-/// so its condition number depends on the unit of length: the threshold is calibrated for
-/// robots of metre size, in metres. The leg Jacobian's measure in `stewart-kinematics`
-/// (`conditioning`) is the dimensionless one.
-pub const SINGULAR_CONDITION: f64 = 1e4;
+/// The unscaled [`SingularityMeasure::condition_number`] depends on the unit: `φ_q` mixes
+/// rows in metres (joint coincidences, drivers) with dimensionless ones (Euler
+/// normalizations, perpendicularity), and columns in metres with Euler-parameter columns.
+/// For the reference robot at home it is 29 in metres, 4.9·10² for a copy ten times the
+/// size and 1.8·10⁴ for a copy a thousand times smaller.
+pub const SINGULAR_CONDITION: f64 = 2e4;
 
 /// How close a configuration is to a singularity of `φ_q`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,16 +31,42 @@ pub struct SingularityMeasure {
     pub determinant: f64,
     /// `log10 |det φ_q|` from the singular values (no overflow or underflow).
     pub log10_abs_det: f64,
-    /// 2-norm condition number `σ_max / σ_min` (infinite when `σ_min = 0`).
+    /// 2-norm condition number `σ_max / σ_min` (infinite when `σ_min = 0`) of `φ_q` as
+    /// it stands, lengths in metres: it changes with the unit of length.
     pub condition_number: f64,
+    /// The condition number of `φ_q` with lengths counted in units of the robot's size `L`
+    /// ([`CprModel::unit_length`]): rows in metres divided by `L`, translation columns
+    /// multiplied by `L`. It is the same for a robot and any scaled copy of it, in any unit.
+    pub scaled_condition_number: f64,
     /// Smallest singular value of `φ_q`.
     pub min_singular_value: f64,
 }
 
 impl SingularityMeasure {
-    /// Whether the condition number exceeds `threshold` (or is not finite).
+    /// Whether the scaled condition number exceeds `threshold` (or is not finite).
     pub fn is_near_singular(&self, threshold: f64) -> bool {
-        self.condition_number.is_nan() || self.condition_number > threshold
+        self.scaled_condition_number.is_nan() || self.scaled_condition_number > threshold
+    }
+}
+
+/// Whether row `i` of `φ` is in metres (joint coincidences, points on the leg axes,
+/// drivers); the others (perpendicularities, Euler normalizations) are dimensionless.
+fn row_in_metres(i: usize) -> bool {
+    (DRIVER_ROWS..NORM_ROWS).contains(&i) || (i < DRIVER_ROWS && i % 6 != 3)
+}
+
+/// Whether coordinate `j` is a translation (metres); the others are Euler parameters.
+fn column_in_metres(j: usize) -> bool {
+    j % 7 < 3
+}
+
+/// The 2-norm condition number from singular values (infinite when one is zero).
+fn condition(sv: &nalgebra::DVector<f64>) -> f64 {
+    let (smax, smin) = (sv.max(), sv.min());
+    if smin > 0.0 {
+        smax / smin
+    } else {
+        f64::INFINITY
     }
 }
 
@@ -57,19 +86,39 @@ impl CprModel {
     pub fn singularity(&self, q: &SVector<f64, N>) -> SingularityMeasure {
         let jac = DMatrix::from_column_slice(N, N, self.phi_q(q).as_slice());
         let determinant = jac.clone().lu().determinant();
+        let l = self.unit_length();
+        let scaled = DMatrix::from_fn(N, N, |i, j| {
+            let r = if row_in_metres(i) { 1.0 / l } else { 1.0 };
+            let c = if column_in_metres(j) { l } else { 1.0 };
+            jac[(i, j)] * r * c
+        });
         let sv = jac.singular_values();
-        let (smax, smin) = (sv.max(), sv.min());
         let log10_abs_det = sv.iter().map(|s| s.log10()).sum();
-        let condition_number = if smin > 0.0 {
-            smax / smin
-        } else {
-            f64::INFINITY
-        };
         SingularityMeasure {
             determinant,
             log10_abs_det,
-            condition_number,
-            min_singular_value: smin,
+            condition_number: condition(&sv),
+            scaled_condition_number: condition(&scaled.singular_values()),
+            min_singular_value: sv.min(),
+        }
+    }
+
+    /// The robot's size for [`SingularityMeasure::scaled_condition_number`]: the mean
+    /// distance of ring 2's joints from its origin (as the dimensionless leg Jacobian of
+    /// `stewart-kinematics`), or 1 m if they all sit at the origin.
+    ///
+    /// ```
+    /// use stewart_multibody::cpr::{hexagonal_layout, CprModel};
+    /// let (base, platform) = hexagonal_layout(0.3, 0.25, 0.2, 0.2);
+    /// let model = CprModel::new(&base, &platform).unwrap();
+    /// assert!((model.unit_length() - 0.25).abs() < 1e-15);
+    /// ```
+    pub fn unit_length(&self) -> f64 {
+        let r = self.platform.iter().map(|b| b.norm()).sum::<f64>() / 6.0;
+        if r > 0.0 {
+            r
+        } else {
+            1.0
         }
     }
 
