@@ -111,15 +111,18 @@ fn failed_paths_end_identically() {
 #[test]
 fn a_panic_on_a_helper_thread_surfaces_instead_of_hanging() {
     // The calling thread waits for the paths the pool's threads hold; if one of those
-    // threads panics, the wait must end and the panic reach the caller. (Without that, this
-    // test hangs.) The caller dawdles over its ends so that a helper surely takes paths.
+    // threads panics, the wait must end and the panic reach the caller. The caller holds
+    // on to its first end until a helper thread has had one (or a generous time has
+    // passed), so that a helper surely takes paths.
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::time::{Duration, Instant};
     use stewart_kinematics::assembly::bundle::track_all_then;
     let (base, platform, lengths) = dietmaier();
     let start = StartSystem::builtin();
     let target = target_params(&base, &platform, &lengths).expect("valid instance");
     let path = ParameterPath::new(&start.params, &target, gamma(0, 0));
     let caller = std::thread::current().id();
-    let helped = std::sync::atomic::AtomicBool::new(false);
+    let helped = AtomicBool::new(false);
     let outcome = std::panic::catch_unwind(|| {
         track_all_then(
             &path,
@@ -129,14 +132,72 @@ fn a_panic_on_a_helper_thread_surfaces_instead_of_hanging() {
             true,
             |_| {
                 if std::thread::current().id() == caller {
-                    std::thread::sleep(std::time::Duration::from_millis(5));
+                    let clock = Instant::now();
+                    while !helped.load(Ordering::Acquire)
+                        && clock.elapsed() < Duration::from_secs(10)
+                    {
+                        std::thread::sleep(Duration::from_millis(1));
+                    }
                 } else {
-                    helped.store(true, std::sync::atomic::Ordering::Relaxed);
+                    helped.store(true, Ordering::Release);
                     panic!("an end on a helper thread");
                 }
             },
         )
     });
-    assert!(helped.load(std::sync::atomic::Ordering::Relaxed));
+    assert!(
+        helped.load(Ordering::Acquire),
+        "no helper thread took a path"
+    );
     assert!(outcome.is_err());
+}
+
+/// The ends of [`track_all`] (unfused) and of the baseline code, for the first `n` start
+/// solutions, against the one-path tracker.
+fn same_ends_for_the_first(n: usize, parallel: bool) {
+    use stewart_kinematics::assembly::bundle::track_all_baseline;
+    let inst = random_instances(3, 1)[0];
+    let start = StartSystem::builtin();
+    let target = target_params(&inst.base, &inst.platform, &inst.lengths).expect("valid");
+    let path = ParameterPath::new(&start.params, &target, gamma(5, 0));
+    let s = TrackSettings {
+        fused_multiply_add: false,
+        ..TrackSettings::default()
+    };
+    let starts = &start.solutions[..n];
+    let one: Vec<PathEnd> = starts
+        .iter()
+        .map(|x| track(&path, &start.patch, x, &s))
+        .collect();
+    assert_eq!(
+        track_all(&path, &start.patch, starts, &s, parallel),
+        one,
+        "n = {n}"
+    );
+    assert_eq!(
+        track_all_baseline(&path, &start.patch, starts, &s, parallel),
+        one,
+        "n = {n}"
+    );
+}
+
+#[test]
+fn any_pool_size_any_number_of_paths_and_nested_calls_end_identically() {
+    for threads in [1, 3, 8] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        pool.install(|| {
+            for n in [0, 1, 3, 5, 40] {
+                same_ends_for_the_first(n, true);
+            }
+        });
+    }
+    same_ends_for_the_first(40, false);
+    // Called from inside rayon's workers, several at once.
+    use rayon::prelude::*;
+    (0..4)
+        .into_par_iter()
+        .for_each(|k| same_ends_for_the_first([40, 7, 40, 2][k], true));
 }

@@ -10,10 +10,12 @@
 //! bit for bit, after the same steps: the bundle changes the speed, not the answer.
 //!
 //! On x86-64 processors with AVX2 (detected at run time) the bundle is compiled for
-//! 256-bit registers, one [`Lanes`] per register, and with fused multiply-add where the
-//! processor has it and [`TrackSettings::fused_multiply_add`] asks for it (then the ends
-//! agree with the one-path tracker's to rounding rather than bit for bit); elsewhere the
-//! same code runs with the baseline instruction set.
+//! 256-bit registers, a [`Lanes`] in two of them (real parts, imaginary parts), and with
+//! fused multiply-add when the processor also has FMA and
+//! [`TrackSettings::fused_multiply_add`] asks for it (the default): then the ends agree
+//! with the one-path tracker's to rounding rather than bit for bit, and their last bits
+//! depend on the processor. Elsewhere the same code runs with the baseline instruction set,
+//! unfused.
 
 use super::chart::{Chart, Vec7};
 use super::field::{any, build, Field, Lanes, Mask, Reals, LANES};
@@ -28,7 +30,8 @@ use std::sync::OnceLock;
 
 /// Tracks every start solution in `starts` (at `t = 1` of `path`, in `patch` coordinates)
 /// to the target, on rayon's threads when `parallel`. The ends are in the order of
-/// `starts` and equal those of [`super::tracker::track`] one path at a time.
+/// `starts`; they equal those of [`super::tracker::track`] one path at a time, bit for bit
+/// without fused multiply-add ([`TrackSettings::fused_multiply_add`]), to rounding with it.
 ///
 /// ```
 /// use stewart_kinematics::assembly::bundle::track_all;
@@ -87,8 +90,36 @@ pub fn track_all_then<T: Send + Sync, F: Fn(&PathEnd) -> T + Sync>(
     parallel: bool,
     then: F,
 ) -> Vec<(PathEnd, T)> {
+    run(path, patch, starts, settings, parallel, false, then)
+}
+
+/// [`track_all`] with the baseline instruction set whatever the processor has (for tests
+/// of the code the run-time detection would otherwise skip on this machine).
+#[doc(hidden)]
+pub fn track_all_baseline(
+    path: &ParameterPath,
+    patch: &Patch,
+    starts: &[Point],
+    settings: &TrackSettings,
+    parallel: bool,
+) -> Vec<PathEnd> {
+    run(path, patch, starts, settings, parallel, true, |_| ())
+        .into_iter()
+        .map(|(end, ())| end)
+        .collect()
+}
+
+fn run<T: Send + Sync, F: Fn(&PathEnd) -> T + Sync>(
+    path: &ParameterPath,
+    patch: &Patch,
+    starts: &[Point],
+    settings: &TrackSettings,
+    parallel: bool,
+    baseline: bool,
+    then: F,
+) -> Vec<(PathEnd, T)> {
     let queue = Queue::new(starts.len(), then);
-    let bundle = Bundle::new(path, patch, starts, settings, &queue);
+    let bundle = Bundle::new(path, patch, starts, settings, &queue, baseline);
     let helpers = if parallel {
         rayon::current_num_threads()
             .min(starts.len().div_ceil(LANES))
@@ -111,6 +142,10 @@ pub fn track_all_then<T: Send + Sync, F: Fn(&PathEnd) -> T + Sync>(
     }
     queue.into_ends()
 }
+
+/// How long the calling thread waits, awake, for the others' last paths (a few paths'
+/// worth of tracking).
+const SPIN: std::time::Duration = std::time::Duration::from_micros(300);
 
 /// The paths not yet taken, and the ends of those taken with what `then` made of them.
 struct Queue<T, G> {
@@ -153,14 +188,21 @@ impl<T, G: Fn(&PathEnd) -> T> Queue<T, G> {
     /// Records how path `i` ended.
     fn finish(&self, i: usize, end: PathEnd) {
         let first = self.ends[i].set((end, (self.then)(&end))).is_ok();
-        debug_assert!(first, "path {i} ended twice");
+        assert!(first, "path {i} ended twice");
         self.running.fetch_sub(1, Ordering::Release);
     }
 
-    /// Waits until every path has ended (the other threads are finishing their last ones),
-    /// or a thread gave up by panicking (the panic then surfaces at the end of the scope).
+    /// Waits a little, yielding, for the other threads to end their last paths, so that
+    /// the end of the scope finds them done instead of putting the caller to sleep (waking
+    /// it again costs tens of microseconds on a virtual machine). Gives up after [`SPIN`]
+    /// or when a thread panicked, and leaves the rest to the scope's join (which, on a
+    /// pool thread, steals work meanwhile).
     fn wait(&self) {
-        while self.running.load(Ordering::Acquire) > 0 && !self.abandoned.load(Ordering::Acquire) {
+        let clock = std::time::Instant::now();
+        while self.running.load(Ordering::Acquire) > 0
+            && !self.abandoned.load(Ordering::Acquire)
+            && clock.elapsed() < SPIN
+        {
             std::thread::yield_now();
         }
     }
@@ -181,6 +223,8 @@ struct Bundle<'a, T, G> {
     chart: Chart,
     start_params: Params,
     queue: &'a Queue<T, G>,
+    /// Use the baseline instruction set whatever the processor has.
+    baseline: bool,
 }
 
 /// Where a lane is in the algorithm of [`super::tracker::track`].
@@ -233,6 +277,7 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
         starts: &'a [Point],
         settings: &'a TrackSettings,
         queue: &'a Queue<T, G>,
+        baseline: bool,
     ) -> Self {
         let chart = Chart::new(patch);
         Bundle {
@@ -242,6 +287,7 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
             chart,
             start_params: path.params_at(1.0),
             queue,
+            baseline,
         }
     }
 
@@ -249,7 +295,8 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
     fn work(&self) {
         let _unwinding = Abandon(&self.queue.abandoned);
         #[cfg(target_arch = "x86_64")]
-        if self.settings.fused_multiply_add
+        if !self.baseline
+            && self.settings.fused_multiply_add
             && std::arch::is_x86_feature_detected!("avx2")
             && std::arch::is_x86_feature_detected!("fma")
         {
@@ -258,7 +305,7 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
             return;
         }
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if !self.baseline && std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor has AVX2, checked just above.
             unsafe { self.work_avx2() };
             return;
@@ -266,15 +313,19 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
         self.work_lanes::<false>()
     }
 
+    /// # Safety
+    /// The processor must have AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn work_fused(&self) {
+    unsafe fn work_fused(&self) {
         self.work_lanes::<true>()
     }
 
+    /// # Safety
+    /// The processor must have AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn work_avx2(&self) {
+    unsafe fn work_avx2(&self) {
         self.work_lanes::<false>()
     }
 
@@ -383,11 +434,9 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
                 continue;
             }
             let mut x1 = horner(&c.x, sigma);
-            let mut p1 = lerp_lanes(&target, &direction, &tau1);
-            let at_target: Mask = build(false, |l| trying[l] && lanes[l].t1 == 0.0);
-            if any(&at_target) {
-                p1 = select_params(&at_target, &target, &p1);
-            }
+            // At `t = 0`, `τ = 0` and `target + 0·direction` is `target` to the bit (up to
+            // the sign of zeros), which [`ParameterPath::params_at`] returns there.
+            let p1 = lerp_lanes(&target, &direction, &tau1);
             let ok = correct(&p1, &lane_chart, &mut x1, &mut work, &mut lu, &trying, s);
             for k in 0..7 {
                 x[k] = Lanes::select(&ok, &x1[k], &x[k]);
@@ -536,10 +585,10 @@ fn lerp_lanes<const F: bool>(
     let mut p = *target;
     for i in 0..6 {
         for k in 0..3 {
-            p.d[i][k] = p.d[i][k].mul_add(*tau, direction.d[i][k]);
-            p.s[i][k] = p.s[i][k].mul_add(*tau, direction.s[i][k]);
+            p.d[i][k] = p.d[i][k].add_mul(*tau, direction.d[i][k]);
+            p.s[i][k] = p.s[i][k].add_mul(*tau, direction.s[i][k]);
         }
-        p.lambda[i] = p.lambda[i].mul_add(*tau, direction.lambda[i]);
+        p.lambda[i] = p.lambda[i].add_mul(*tau, direction.lambda[i]);
     }
     p
 }

@@ -50,7 +50,7 @@ impl<T: Field> Chart<T> {
     fn slope(&self, x: &Vec7<T>) -> T {
         let mut s = T::ZERO;
         for j in 0..UNKNOWNS {
-            s = s.mul_add(self.w[j], x[j]);
+            s = s.add_mul(self.w[j], x[j]);
         }
         s
     }
@@ -78,7 +78,7 @@ impl<T: Field> Chart<T> {
         f[0] = dot(&e, &g);
         for i in 0..6 {
             let u = leg_u(p, i, &e, &g);
-            f[1 + i] = dot(&u, &u).mul_sub(p.lambda[i], ee);
+            f[1 + i] = dot(&u, &u).sub_mul(p.lambda[i], ee);
         }
         f
     }
@@ -103,7 +103,7 @@ impl<T: Field> Chart<T> {
         for i in 0..6 {
             let u = leg_u(p, i, &e, &g);
             let lam = p.lambda[i];
-            f[1 + i] = dot(&u, &u).mul_sub(lam, ee);
+            f[1 + i] = dot(&u, &u).sub_mul(lam, ee);
             // ∂F/∂e = 2 Kᵀu − 2λe = −2 K u − 2λe (K is skew), ∂F/∂g = 4u.
             let ku = apply_k(&p.d[i], &p.s[i], &u);
             let de: [T; 4] = build(T::ZERO, |k| (ku[k] + lam * e[k]) * -2.0);
@@ -117,10 +117,10 @@ impl<T: Field> Chart<T> {
     #[inline(always)]
     fn put_row(&self, r: &mut Vec7<T>, de: &[T; 4], dg: &[T; 4]) {
         for k in 0..3 {
-            r[k] = de[k].mul_add(de[3], self.w[k]);
+            r[k] = de[k].add_mul(de[3], self.w[k]);
         }
         for k in 0..4 {
-            r[3 + k] = dg[k].mul_add(de[3], self.w[3 + k]);
+            r[3 + k] = dg[k].add_mul(de[3], self.w[3 + k]);
         }
     }
 }

@@ -33,13 +33,13 @@ pub trait Field:
 
     /// `self + a b`.
     #[inline(always)]
-    fn mul_add(self, a: Self, b: Self) -> Self {
+    fn add_mul(self, a: Self, b: Self) -> Self {
         self + a * b
     }
 
     /// `self − a b`.
     #[inline(always)]
-    fn mul_sub(self, a: Self, b: Self) -> Self {
+    fn sub_mul(self, a: Self, b: Self) -> Self {
         self - a * b
     }
 }
@@ -155,7 +155,7 @@ impl<const FUSED: bool> Field for Lanes<FUSED> {
     };
 
     #[inline(always)]
-    fn mul_add(self, a: Self, b: Self) -> Self {
+    fn add_mul(self, a: Self, b: Self) -> Self {
         if !FUSED {
             return self + a * b;
         }
@@ -168,7 +168,7 @@ impl<const FUSED: bool> Field for Lanes<FUSED> {
     }
 
     #[inline(always)]
-    fn mul_sub(self, a: Self, b: Self) -> Self {
+    fn sub_mul(self, a: Self, b: Self) -> Self {
         if !FUSED {
             return self - a * b;
         }
@@ -319,8 +319,8 @@ mod tests {
                 prop_assert_eq!(a.norm_sqr()[l], x.norm_sqr());
                 let d = y.norm_sqr();
                 prop_assert_eq!(a.conj_div(&b.norm_sqr()).lane(l), x.conj() / d);
-                prop_assert_eq!(a.mul_add(b, a).lane(l), x + y * x);
-                prop_assert_eq!(a.mul_sub(b, a).lane(l), x - y * x);
+                prop_assert_eq!(a.add_mul(b, a).lane(l), x + y * x);
+                prop_assert_eq!(a.sub_mul(b, a).lane(l), x - y * x);
             }
         }
 
@@ -334,8 +334,8 @@ mod tests {
                 let (x, y, z) = (a.lane(l), b.lane(l), c.lane(l));
                 let bound = 4.0 * f64::EPSILON * (x.norm() * y.norm() + z.norm());
                 prop_assert!(((fa * fb).lane(l) - x * y).norm() <= bound);
-                prop_assert!((fc.mul_add(fa, fb).lane(l) - (z + x * y)).norm() <= bound);
-                prop_assert!((fc.mul_sub(fa, fb).lane(l) - (z - x * y)).norm() <= bound);
+                prop_assert!((fc.add_mul(fa, fb).lane(l) - (z + x * y)).norm() <= bound);
+                prop_assert!((fc.sub_mul(fa, fb).lane(l) - (z - x * y)).norm() <= bound);
             }
         }
     }

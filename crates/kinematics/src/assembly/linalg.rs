@@ -138,7 +138,7 @@ fn update<T: Field, const K: usize>(a: &mut Mat7<T>, inv: T) {
         let f = a[i][K] * inv;
         a[i][K] = f;
         for j in K + 1..N {
-            a[i][j] = a[i][j].mul_sub(f, pivot[j]);
+            a[i][j] = a[i][j].sub_mul(f, pivot[j]);
         }
     }
 }
@@ -166,7 +166,7 @@ fn substitute<T: Field>(a: &Mat7<T>, y: &mut Vec7<T>) {
 fn forward<T: Field, const I: usize>(a: &Mat7<T>, y: &mut Vec7<T>) {
     let mut s = y[I];
     for j in 0..I {
-        s = s.mul_sub(a[I][j], y[j]);
+        s = s.sub_mul(a[I][j], y[j]);
     }
     y[I] = s;
 }
@@ -176,7 +176,7 @@ fn forward<T: Field, const I: usize>(a: &Mat7<T>, y: &mut Vec7<T>) {
 fn backward<T: Field, const I: usize>(a: &Mat7<T>, y: &mut Vec7<T>) {
     let mut s = y[I];
     for j in I + 1..N {
-        s = s.mul_sub(a[I][j], y[j]);
+        s = s.sub_mul(a[I][j], y[j]);
     }
     y[I] = s * a[I][I];
 }

@@ -25,6 +25,10 @@ const SAME_ENDPOINT: f64 = 1e-8;
 /// input; a geometry whose modes form a continuum (collinear joints, duplicate legs) is
 /// refused rather than answered wrongly.
 ///
+/// By default the paths are tracked with fused multiply-add on processors that have it
+/// ([`super::tracker::TrackSettings::fused_multiply_add`]): the modes are the same
+/// everywhere, their last bits may differ from one processor to another.
+///
 /// ```
 /// use nalgebra::{Isometry3, Vector3};
 /// use stewart_kinematics::assembly::{solve_all, AllOptions};
@@ -91,13 +95,18 @@ pub fn solve_all(
     while attempts < opts.max_attempts && found.len() < GENERIC_SOLUTION_COUNT {
         let path = ParameterPath::new(&start.params, &target, gamma(opts.gamma_seed, attempts));
         attempts += 1;
+        // Endpoints an earlier run already found are not classified again.
+        let classify_new = |end: &PathEnd| match end {
+            PathEnd::Finite { x, .. } if is_new(&found, x) => classify(end),
+            _ => None,
+        };
         let ends = track_all_then(
             &path,
             &start.patch,
             &start.solutions,
             &settings,
             opts.parallel,
-            classify,
+            classify_new,
         );
         let mut clean = true;
         let mut this_run: Vec<(Point, Option<Endpoint>)> =

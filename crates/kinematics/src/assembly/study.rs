@@ -203,19 +203,19 @@ impl Patch {
 #[inline(always)]
 pub fn dot<T: Field>(x: &[T; 4], y: &[T; 4]) -> T {
     (x[0] * y[0])
-        .mul_add(x[1], y[1])
-        .mul_add(x[2], y[2])
-        .mul_add(x[3], y[3])
+        .add_mul(x[1], y[1])
+        .add_mul(x[2], y[2])
+        .add_mul(x[3], y[3])
 }
 
 /// `K q = q b − a q = (d·q̄, −d q₀ + q̄ × s)` for `d = a − b`, `s = a + b`.
 #[inline(always)]
 pub(super) fn apply_k<T: Field>(d: &[T; 3], s: &[T; 3], q: &[T; 4]) -> [T; 4] {
     [
-        (d[0] * q[1]).mul_add(d[1], q[2]).mul_add(d[2], q[3]),
-        (-d[0] * q[0]).mul_add(q[2], s[2]).mul_sub(q[3], s[1]),
-        (-d[1] * q[0]).mul_add(q[3], s[0]).mul_sub(q[1], s[2]),
-        (-d[2] * q[0]).mul_add(q[1], s[1]).mul_sub(q[2], s[0]),
+        (d[0] * q[1]).add_mul(d[1], q[2]).add_mul(d[2], q[3]),
+        (-d[0] * q[0]).add_mul(q[2], s[2]).sub_mul(q[3], s[1]),
+        (-d[1] * q[0]).add_mul(q[3], s[0]).sub_mul(q[1], s[2]),
+        (-d[2] * q[0]).add_mul(q[1], s[1]).sub_mul(q[2], s[0]),
     ]
 }
 

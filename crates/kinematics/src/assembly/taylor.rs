@@ -141,8 +141,8 @@ fn order<T: Field, const K: usize>(
     for i in 0..6 {
         dke[i] = apply_k(&delta.d[i], &delta.s[i], &s.e[K - 1]);
         r[1 + i] = (dot(&s.u[i][0], &dke[i]) * 2.0 + self_convolution(&s.u[i], 1, K))
-            .mul_sub(p.lambda[i], ee_inner)
-            .mul_sub(delta.lambda[i], ee_prev);
+            .sub_mul(p.lambda[i], ee_inner)
+            .sub_mul(delta.lambda[i], ee_prev);
     }
     let y = lu.solve_array(&r);
     let y = build(T::ZERO, |k| -y[k]);

@@ -41,8 +41,9 @@ pub struct TrackSettings {
     /// Paths that stop at `t` below this may be declared to go to infinity; earlier stops
     /// are failures.
     pub infinity_zone: f64,
-    /// Lets [`super::bundle::track_all`] use fused multiply-add where the processor has it
-    /// (faster; the ends then agree with [`track`]'s to rounding instead of bit for bit).
+    /// Lets [`super::bundle::track_all`] use fused multiply-add on x86-64 processors with
+    /// AVX2 and FMA (faster; the ends then agree with [`track`]'s to rounding instead of
+    /// bit for bit, and their last bits depend on the processor).
     pub fused_multiply_add: bool,
 }
 
@@ -146,7 +147,7 @@ pub(super) fn horner<T: Field>(c: &[Vec7<T>; TERMS], sigma: T) -> Vec7<T> {
     let mut x = c[TERMS - 1];
     for k in (0..TERMS - 1).rev() {
         for (xi, ci) in x.iter_mut().zip(c[k].iter()) {
-            *xi = ci.mul_add(*xi, sigma);
+            *xi = ci.add_mul(*xi, sigma);
         }
     }
     x
