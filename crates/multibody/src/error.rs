@@ -12,7 +12,7 @@ pub enum MultibodyError {
         field: String,
     },
     /// An input is outside the range it must lie in.
-    #[error("{field} = {value} is out of range: {reason}")]
+    #[error("{field} = {} is out of range: {reason}", crate::fmt::number(*value))]
     OutOfRange {
         /// The input that holds the value.
         field: String,

@@ -36,6 +36,7 @@
 pub mod cpr;
 pub mod dynamics;
 pub mod euler;
+pub mod fmt;
 pub mod integrate;
 pub mod position;
 pub mod primitives;

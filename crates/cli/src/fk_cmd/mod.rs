@@ -191,8 +191,16 @@ fn solve(
             let all = assembly::solve_all(g.base(), g.platform(), lengths, &o)
                 .map_err(|e| CliError::compute(format!("forward kinematics (all): {e}")))?;
             if all.real.is_empty() {
+                let why = if all.paths_failed > 0 {
+                    format!(
+                        "{} homotopy paths failed, as they can where several modes meet in one singular pose (a solution of high multiplicity, which the method does not resolve)",
+                        all.paths_failed
+                    )
+                } else {
+                    "the lengths are unreachable".to_string()
+                };
                 return Err(CliError::compute(format!(
-                    "forward kinematics (all): no real assembly mode ({} finite solutions, none real): the lengths are unreachable, or the only poses are singular ones where two modes meet, which the method does not resolve",
+                    "forward kinematics (all): no real assembly mode ({} finite solutions, none real): {why}",
                     all.finite_solutions
                 )));
             }
