@@ -78,3 +78,21 @@ pub(crate) fn check_all_finite(field: &str, values: &[f64]) -> Result<(), Multib
         }),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::MultibodyError;
+
+    #[test]
+    fn huge_values_print_in_scientific_notation() {
+        let e = MultibodyError::OutOfRange {
+            field: "body.mass".into(),
+            value: 1e300,
+            reason: "must be below 1e12 kg",
+        };
+        assert_eq!(
+            e.to_string(),
+            "body.mass = 1e300 is out of range: must be below 1e12 kg"
+        );
+    }
+}
