@@ -3,10 +3,10 @@
 mod assembly_support;
 
 use assembly_support::{
-    displace, hexagonal_rings, ik_residual, leg_jacobian, leg_lengths, newton_fk, pose_distance,
-    random_instances,
+    hexagonal_rings, ik_residual, leg_lengths, newton_fk, pose_distance, random_instances,
+    singular_pose,
 };
-use nalgebra::{Isometry3, Vector3, Vector6};
+use nalgebra::{Isometry3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stewart_kinematics::assembly::{solve_all, AllOptions, AllSolutions, AssemblyError};
@@ -164,48 +164,25 @@ fn continua_are_refused() {
     );
 }
 
-/// A pose on the singularity surface (`det J = 0`), found by bisection along a line in pose
-/// space from the instance's pose; `None` when `det J` keeps its sign along the line.
-fn singular_pose(inst: &assembly_support::Instance) -> Option<Isometry3<f64>> {
-    let dir = Vector6::new(0.3, -0.2, 0.5, 0.7, -0.4, 0.2).normalize() * inst.scale;
-    let det = |s: f64| {
-        leg_jacobian(
-            &inst.base,
-            &inst.platform,
-            &displace(&inst.pose, &(dir * s)),
-        )
-        .determinant()
-    };
-    let d0 = det(0.0).signum();
-    let s1 = (1..400)
-        .map(|i| i as f64 * 0.005)
-        .find(|&s| det(s).signum() != d0)?;
-    let (mut a, mut b) = (s1 - 0.005, s1);
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if det(m).signum() == d0 {
-            a = m;
-        } else {
-            b = m;
-        }
-    }
-    Some(displace(&inst.pose, &(dir * a)))
-}
-
 #[test]
 fn a_singular_pose_is_found_to_the_accuracy_a_double_root_allows() {
     // At a fold of the singularity surface two assembly modes coincide: the leg lengths
     // pin the pose down only to about the square root of their own accuracy. The singular
     // pose must still come out among the real modes, with an enormous condition number and
     // the leg lengths met to the tolerance.
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
     let mut checked = 0;
     for inst in random_instances(5, 12) {
-        let Some(pose) = singular_pose(&inst) else {
+        let Some(pose) = singular_pose(&inst.base, &inst.platform, &inst.pose, &mut rng) else {
             continue;
         };
         let lengths = leg_lengths(&inst.base, &inst.platform, &pose);
         let all = solve(&inst.base, &inst.platform, &lengths, 1);
-        assert!(all.finite_solutions >= 39, "{}", all.finite_solutions);
+        assert!(
+            (39..=40).contains(&all.finite_solutions),
+            "{}",
+            all.finite_solutions
+        );
         let nearest = all
             .real
             .iter()

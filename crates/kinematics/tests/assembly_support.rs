@@ -166,3 +166,39 @@ pub fn newton_fk(
     }
     None
 }
+
+/// A singular pose found by bisection of `det J` along a random line in pose space.
+pub fn singular_pose(
+    base: &[Vector3<f64>; 6],
+    platform: &[Vector3<f64>; 6],
+    start: &Isometry3<f64>,
+    rng: &mut ChaCha8Rng,
+) -> Option<Isometry3<f64>> {
+    let det = |p: &Isometry3<f64>| leg_jacobian(base, platform, p).determinant();
+    let w = Vector6::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+    let at = |s: f64| displace(start, &(w * s));
+    let d0 = det(start);
+    let mut hi = None;
+    for k in 1..=100 {
+        let s = 0.02 * k as f64;
+        if det(&at(s)).signum() != d0.signum() {
+            hi = Some(s);
+            break;
+        }
+    }
+    let (mut lo, mut hi) = (0.0, hi?);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if det(&at(mid)).signum() == d0.signum() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let p = at(0.5 * (lo + hi));
+    // Legs must not pass through the joints (no zero length) at the singular pose.
+    leg_lengths(base, platform, &p)
+        .iter()
+        .all(|&l| l > 0.05)
+        .then_some(p)
+}

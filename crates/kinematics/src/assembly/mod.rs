@@ -75,7 +75,8 @@
 //! tolerance and with a condition number of `1e7` or more, sometimes as two modes that
 //! close together (test `a_singular_pose_is_found_to_the_accuracy_a_double_root_allows`).
 //! When the two paths end on the same point, [`AllSolutions::finite_solutions`] counts it
-//! once (39). Solutions of higher multiplicity, where the tracker's Newton corrector cannot
+//! once (39); it never exceeds 40, however differently homotopy runs with other `γ`
+//! approximate a double root. Solutions of higher multiplicity, where the tracker's Newton corrector cannot
 //! contract, end as [`AllSolutions::paths_failed`].
 //!
 //! # Regenerating the start system

@@ -128,8 +128,11 @@ pub fn solve_all(
                 }
             }
         }
+        // At most 40 isolated solutions exist, counted with multiplicity: once 40 are
+        // known, a later run's point is one of them, approximated differently (a double
+        // root is only fixed to about 1e-7 and moves with `γ`).
         for (x, endpoint) in this_run {
-            if is_new(&found, &x) {
+            if found.len() < GENERIC_SOLUTION_COUNT && is_new(&found, &x) {
                 found.push((x, endpoint));
             }
         }
