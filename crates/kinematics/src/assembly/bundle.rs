@@ -221,7 +221,6 @@ struct Bundle<'a, T, G> {
     starts: &'a [Point],
     settings: &'a TrackSettings,
     chart: Chart,
-    start_params: Params,
     queue: &'a Queue<T, G>,
     /// Use the baseline instruction set whatever the processor has.
     baseline: bool,
@@ -285,7 +284,6 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
             starts,
             settings,
             chart,
-            start_params: path.params_at(1.0),
             queue,
             baseline,
         }
@@ -339,7 +337,10 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
         let direction = splat_params::<F>(self.path.direction());
         let mut lanes = [Lane::IDLE; LANES];
         let mut x: Vec7<Lanes<F>> = [Lanes::ZERO; 7];
-        let mut p = target;
+        // Each lane's `τ`; its parameters are `target + τ direction` (as
+        // [`ParameterPath::params_at`]), formed when needed.
+        let start_tau = self.path.tau(1.0).0;
+        let mut tau = Lanes::<F>::ZERO;
         let mut lu = LaneLu::<F>::empty();
         let mut work = LaneLu::<F>::empty();
         let mut c = Series::new();
@@ -360,7 +361,7 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
                         for (xk, sk) in x.iter_mut().zip(self.starts[i].iter()) {
                             xk.set_lane(l, *sk);
                         }
-                        set_params_lane(&mut p, l, &self.start_params);
+                        tau.set_lane(l, start_tau);
                         fresh[l] = true;
                     } else {
                         drained = true;
@@ -370,6 +371,12 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
             if !any(&lanes.map(|lane| lane.stage != Stage::Idle)) {
                 return;
             }
+            let series_due = any(&lanes.map(|lane| lane.stage == Stage::Series));
+            let p = if any(&fresh) || series_due {
+                lerp_lanes(&target, &direction, &tau)
+            } else {
+                target
+            };
             if any(&fresh) {
                 lane_chart.evaluate_into(&p, &x, work.matrix_mut());
                 let factored = work.factor_in_place();
@@ -441,7 +448,7 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
             for k in 0..7 {
                 x[k] = Lanes::select(&ok, &x1[k], &x[k]);
             }
-            p = select_params(&ok, &p1, &p);
+            tau = Lanes::select(&ok, &tau1, &tau);
             for (l, lane) in lanes.iter_mut().enumerate() {
                 if !trying[l] {
                     continue;
@@ -564,17 +571,6 @@ fn splat_params<const F: bool>(p: &Params) -> Params<Lanes<F>> {
     }
 }
 
-/// Sets lane `l` of `p` to `q`.
-fn set_params_lane<const F: bool>(p: &mut Params<Lanes<F>>, l: usize, q: &Params) {
-    for i in 0..6 {
-        for k in 0..3 {
-            p.d[i][k].set_lane(l, q.d[i][k]);
-            p.s[i][k].set_lane(l, q.s[i][k]);
-        }
-        p.lambda[i].set_lane(l, q.lambda[i]);
-    }
-}
-
 /// `target + τ direction` with one `τ` per lane (as [`ParameterPath::params_at`]).
 #[inline(always)]
 fn lerp_lanes<const F: bool>(
@@ -589,24 +585,6 @@ fn lerp_lanes<const F: bool>(
             p.s[i][k] = p.s[i][k].add_mul(*tau, direction.s[i][k]);
         }
         p.lambda[i] = p.lambda[i].add_mul(*tau, direction.lambda[i]);
-    }
-    p
-}
-
-/// `if m { a } else { b }` per lane, for every parameter.
-#[inline(always)]
-fn select_params<const F: bool>(
-    m: &Mask,
-    a: &Params<Lanes<F>>,
-    b: &Params<Lanes<F>>,
-) -> Params<Lanes<F>> {
-    let mut p = *b;
-    for i in 0..6 {
-        for k in 0..3 {
-            p.d[i][k] = Lanes::select(m, &a.d[i][k], &b.d[i][k]);
-            p.s[i][k] = Lanes::select(m, &a.s[i][k], &b.s[i][k]);
-        }
-        p.lambda[i] = Lanes::select(m, &a.lambda[i], &b.lambda[i]);
     }
     p
 }
