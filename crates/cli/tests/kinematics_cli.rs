@@ -78,6 +78,22 @@ fn ik_then_fk_round_trip_through_the_binary_for_every_method() {
         assert!(hit, "{method}: generating pose not found in {v}");
         let q = sols[0]["quaternion"].as_array().unwrap();
         assert!(q[0].as_f64().unwrap() >= 0.0);
+        if method == "all" {
+            // The built-in robot's equal rings: fewer than 40 finite solutions, the others
+            // at infinity; a run whose paths all end cleanly is not repeated.
+            let count = |key: &str| v[key].as_u64().unwrap_or_else(|| panic!("{key} in {v}"));
+            let (finite, diverged, failed, runs) = (
+                count("finite_solutions"),
+                count("paths_diverged"),
+                count("paths_failed"),
+                count("homotopy_runs"),
+            );
+            assert!((1..=3).contains(&runs), "{v}");
+            if failed == 0 {
+                assert_eq!((finite + diverged, runs), (40, 1), "{v}");
+            }
+            assert!(sols.len() as u64 <= finite, "{v}");
+        }
     }
 }
 

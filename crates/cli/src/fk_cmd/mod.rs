@@ -110,6 +110,14 @@ struct FkOutput {
     solutions: Vec<PoseJson>,
     #[serde(skip_serializing_if = "Option::is_none")]
     finite_solutions: Option<usize>,
+    /// `--method all`: how the homotopy's paths ended besides the finite solutions, and
+    /// how many runs (with different `γ`) it took.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paths_diverged: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paths_failed: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    homotopy_runs: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     complex_solutions: Option<Vec<ComplexJson>>,
 }
@@ -152,6 +160,16 @@ pub fn run(args: &FkArgs) -> CliResult {
             args.method,
             out.solutions.len()
         );
+        if let (Some(finite), Some(diverged), Some(failed), Some(runs)) = (
+            out.finite_solutions,
+            out.paths_diverged,
+            out.paths_failed,
+            out.homotopy_runs,
+        ) {
+            println!(
+                "{finite} finite solutions (real and complex, at most 40); {diverged} of the last run's 40 paths went to infinity; {failed} paths failed over {runs} homotopy run(s)"
+            );
+        }
         for (k, s) in out.solutions.iter().enumerate() {
             let v = s.xyz_rpy_deg;
             println!(
@@ -175,6 +193,9 @@ fn solve(
         method,
         solutions: vec![PoseJson::new(g, &s.pose, s.residual, s.iterations)],
         finite_solutions: None,
+        paths_diverged: None,
+        paths_failed: None,
+        homotopy_runs: None,
         complex_solutions: None,
     };
     let fail = |e: fk::FkError| CliError::compute(format!("forward kinematics ({method:?}): {e}"));
@@ -213,6 +234,9 @@ fn solve(
                     .map(|m| PoseJson::new(g, &m.pose, m.residual, m.iterations))
                     .collect(),
                 finite_solutions: Some(all.finite_solutions),
+                paths_diverged: Some(all.paths_diverged),
+                paths_failed: Some(all.paths_failed),
+                homotopy_runs: Some(all.attempts),
                 complex_solutions: complex.then(|| {
                     all.complex
                         .iter()
