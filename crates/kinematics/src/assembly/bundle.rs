@@ -23,7 +23,9 @@ use super::linalg::{LaneLu, Solve};
 use super::path::ParameterPath;
 use super::study::{Params, Patch, Point};
 use super::taylor::{Series, TERMS};
-use super::tracker::{horner, norm, refine_array, stopped, PathEnd, TrackSettings};
+use super::tracker::{
+    end_at_target, horner, norm, step_size, stopped, verdict, PathEnd, TrackSettings, Verdict,
+};
 use num_complex::Complex64;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::OnceLock;
@@ -58,10 +60,7 @@ pub fn track_all(
     settings: &TrackSettings,
     parallel: bool,
 ) -> Vec<PathEnd> {
-    track_all_then(path, patch, starts, settings, parallel, |_| ())
-        .into_iter()
-        .map(|(end, ())| end)
-        .collect()
+    ends(path, patch, starts, settings, parallel, false)
 }
 
 /// [`track_all`], and `then` applied to each end by the thread that tracked the path, as
@@ -103,7 +102,19 @@ pub fn track_all_baseline(
     settings: &TrackSettings,
     parallel: bool,
 ) -> Vec<PathEnd> {
-    run(path, patch, starts, settings, parallel, true, |_| ())
+    ends(path, patch, starts, settings, parallel, true)
+}
+
+/// The ends alone, with the baseline instruction set or the best the processor has.
+fn ends(
+    path: &ParameterPath,
+    patch: &Patch,
+    starts: &[Point],
+    settings: &TrackSettings,
+    parallel: bool,
+    baseline: bool,
+) -> Vec<PathEnd> {
+    run(path, patch, starts, settings, parallel, baseline, |_| ())
         .into_iter()
         .map(|(end, ())| end)
         .collect()
@@ -371,12 +382,7 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
             if !any(&lanes.map(|lane| lane.stage != Stage::Idle)) {
                 return;
             }
-            let series_due = any(&lanes.map(|lane| lane.stage == Stage::Series));
-            let p = if any(&fresh) || series_due {
-                lerp_lanes(&target, &direction, &tau)
-            } else {
-                target
-            };
+            let p = lerp_lanes(&target, &direction, &tau);
             if any(&fresh) {
                 lane_chart.evaluate_into(&p, &x, work.matrix_mut());
                 let factored = work.factor_in_place();
@@ -399,15 +405,8 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
                 for (l, lane) in lanes.iter_mut().enumerate() {
                     if lane.stage == Stage::Series {
                         let (tau0, dtau) = self.path.tau(lane.t);
-                        let last = norm(&lane_of(&c.x[TERMS - 1], l));
-                        let scale = 1.0 + norm(&lane_of(&x, l));
-                        let sigma = if last > 0.0 {
-                            0.9 * (s.predictor_tolerance * scale / last)
-                                .powf(1.0 / (TERMS - 1) as f64)
-                        } else {
-                            f64::INFINITY
-                        };
-                        lane.h = (sigma / dtau.norm()).min(lane.h_limit);
+                        let (last, xl) = (lane_of(&c.x[TERMS - 1], l), lane_of(&x, l));
+                        lane.h = step_size(&last, &xl, dtau, lane.h_limit, s);
                         lane.tau0 = tau0;
                         lane.stage = Stage::Step;
                     }
@@ -467,13 +466,7 @@ impl<'a, T, G: Fn(&PathEnd) -> T> Bundle<'a, T, G> {
                 } else if lane.t > 0.0 {
                     lane.stage = Stage::Series;
                 } else {
-                    let end = match refine_array(self.path.target(), &self.chart, &xl, 8) {
-                        Some(x) => PathEnd::Finite {
-                            x: Point::from(x),
-                            steps: lane.steps,
-                        },
-                        None => stopped(&self.chart, &xl, 0.0, s),
-                    };
+                    let end = end_at_target(self.path, &self.chart, &xl, lane.steps, s);
                     done.finish(lane.path, end);
                     lane.stage = Stage::Idle;
                 }
@@ -518,21 +511,14 @@ fn correct<const F: bool>(
             if !pending[l] {
                 continue;
             }
-            if !factored[l] || !n[l].is_finite() || n[l] > s.max_contraction * last[l] {
-                pending[l] = false;
-                continue;
-            }
-            let left = if last[l].is_finite() {
-                n[l] * n[l] / last[l]
-            } else {
-                n[l]
-            };
-            if left <= s.corrector_tolerance {
-                converged[l] = true;
-                ok[l] = true;
-                pending[l] = false;
-            } else {
-                last[l] = n[l];
+            match (factored[l], verdict(n[l], last[l], s)) {
+                (false, _) | (true, Verdict::Rejected) => pending[l] = false,
+                (true, Verdict::Converged) => {
+                    converged[l] = true;
+                    ok[l] = true;
+                    pending[l] = false;
+                }
+                (true, Verdict::Again) => last[l] = n[l],
             }
         }
         if any(&converged) {

@@ -16,6 +16,7 @@ use super::linalg::{Lu, Solve};
 use super::path::ParameterPath;
 use super::study::{Params, Patch, Point};
 use super::taylor::{series, TERMS};
+use num_complex::Complex64;
 
 /// Settings of the path tracker.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -173,14 +174,7 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
     while t > 0.0 {
         let c = series(&p, path.direction(), &chart, &x, &lus[cur]);
         let (tau0, dtau) = path.tau(t);
-        let last = norm(&c[TERMS - 1]);
-        let scale = 1.0 + norm(&x);
-        let sigma = if last > 0.0 {
-            0.9 * (s.predictor_tolerance * scale / last).powf(1.0 / (TERMS - 1) as f64)
-        } else {
-            f64::INFINITY
-        };
-        let mut h = (sigma / dtau.norm()).min(h_limit);
+        let mut h = step_size(&c[TERMS - 1], &x, dtau, h_limit, s);
         loop {
             tries += 1;
             if tries > s.max_steps || h < s.min_step {
@@ -202,12 +196,73 @@ pub fn track(path: &ParameterPath, patch: &Patch, x_start: &Point, s: &TrackSett
             return PathEnd::Diverged { t };
         }
     }
-    match refine_array(path.target(), &chart, &x, 8) {
+    end_at_target(path, &chart, &x, steps, s)
+}
+
+/// The step in `t` the predictor aims at: the first omitted Taylor term, estimated by the
+/// last one kept (`last`), stays below the tolerance relative to `1 + |x|`; at most
+/// `h_limit`. `dtau` is `dτ/dt` at the current point.
+#[inline(always)]
+pub(super) fn step_size(
+    last: &Vec7,
+    x: &Vec7,
+    dtau: Complex64,
+    h_limit: f64,
+    s: &TrackSettings,
+) -> f64 {
+    let last = norm(last);
+    let scale = 1.0 + norm(x);
+    let sigma = if last > 0.0 {
+        0.9 * (s.predictor_tolerance * scale / last).powf(1.0 / (TERMS - 1) as f64)
+    } else {
+        f64::INFINITY
+    };
+    (sigma / dtau.norm()).min(h_limit)
+}
+
+/// What one Newton correction of relative size `n` (the previous one `last`, infinite at
+/// the first) says about the corrector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Verdict {
+    /// Not contracting (or not finite): the step is rejected.
+    Rejected,
+    /// The error left is below the tolerance: the step is accepted.
+    Converged,
+    /// Contracting, not yet converged: correct again.
+    Again,
+}
+
+/// The [`Verdict`] on a correction of relative size `n` after one of size `last`.
+#[inline(always)]
+pub(super) fn verdict(n: f64, last: f64, s: &TrackSettings) -> Verdict {
+    if !n.is_finite() || n > s.max_contraction * last {
+        return Verdict::Rejected;
+    }
+    // The error left after this correction: about `θ n` with `θ = n / last` the observed
+    // contraction (quadratic convergence makes θ itself of order n).
+    let left = if last.is_finite() { n * n / last } else { n };
+    if left <= s.corrector_tolerance {
+        Verdict::Converged
+    } else {
+        Verdict::Again
+    }
+}
+
+/// The end of a path that reached `t = 0` at `x` after `steps` steps: refined by Newton at
+/// the target, or [`stopped`] if that does not converge.
+pub(super) fn end_at_target(
+    path: &ParameterPath,
+    chart: &Chart,
+    x: &Vec7,
+    steps: usize,
+    s: &TrackSettings,
+) -> PathEnd {
+    match refine_array(path.target(), chart, x, 8) {
         Some(x) => PathEnd::Finite {
             x: Point::from(x),
             steps,
         },
-        None => stopped(&chart, &x, 0.0, s),
+        None => stopped(chart, x, 0.0, s),
     }
 }
 
@@ -240,16 +295,11 @@ fn correct(p: &Params, chart: &Chart, x: &mut Vec7, lu: &mut Lu, s: &TrackSettin
             *xi -= di;
         }
         let n = rel_norm(&dx, x);
-        if !n.is_finite() || n > s.max_contraction * last {
-            return false;
+        match verdict(n, last, s) {
+            Verdict::Rejected => return false,
+            Verdict::Converged => return true,
+            Verdict::Again => last = n,
         }
-        // The error left after this correction: about `θ n` with `θ = n / last` the
-        // observed contraction (quadratic convergence makes θ itself of order n).
-        let left = if last.is_finite() { n * n / last } else { n };
-        if left <= s.corrector_tolerance {
-            return true;
-        }
-        last = n;
     }
     false
 }
