@@ -66,10 +66,7 @@ pub fn solve_all(
 
     // Each endpoint is classified and, when real, polished (a Newton polish and an SVD) by
     // the thread that tracked its path, as soon as the path ends.
-    let classify = |end: &PathEnd| -> Option<Endpoint> {
-        let PathEnd::Finite { x, .. } = end else {
-            return None;
-        };
+    let classify = |x: &Point| -> Option<Endpoint> {
         let study = Study::from_point(&start.patch, x)?;
         if study.relative_imaginary() <= opts.imaginary_tolerance {
             let (q, t) = study.real_pose();
@@ -97,7 +94,7 @@ pub fn solve_all(
         attempts += 1;
         // Endpoints an earlier run already found are not classified again.
         let classify_new = |end: &PathEnd| match end {
-            PathEnd::Finite { x, .. } if is_new(&found, x) => classify(end),
+            PathEnd::Finite { x, .. } if is_new(&found, x) => classify(x),
             _ => None,
         };
         let ends = track_all_then(
