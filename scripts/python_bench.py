@@ -1,6 +1,7 @@
 """Speed of the Python package against the Rust batch (scripts/python-bench).
 
-* ik over 10^6 poses from Python, against `stewart bench`'s IK time per pose;
+* ik over 10^6 poses from Python, against `stewart bench`'s IK batch of 10^6 rows (the
+  same library function, `rows::ik_batch`, called from Rust);
 * fk over 10^5 rows from Python, against `stewart fk --batch` on the same rows (its
   solve_ns_per_item and wall_ns_per_item);
 * a numpy-vectorized Newton FK written here, on the same rows, against stewart.fk.
@@ -94,11 +95,36 @@ def main():
     g = stewart.Geometry.builtin()
     report = {}
 
+    # ik: the same 10^6-row batch through the library's `rows::ik_batch`, from Python
+    # (into a preallocated `out`, as the Rust figure writes into its own) and from
+    # `stewart bench` (its `ik_batch_ns`, 10^6 rows in memory). Both are the median of
+    # five timed passes after a warm-up; the two alternate `--repeat` times, so that
+    # both see the same state of the machine, and the ratio is taken per round.
     poses = random_poses(a.ik_poses, 1)
-    t_ik, _ = best(lambda: stewart.ik(g, poses, details=False), a.repeat)
-    bench = json.loads(subprocess.check_output([a.stewart, "bench", "--json"]))
-    report["ik_python_ns_per_pose"] = 1e9 * t_ik / a.ik_poses
-    report["ik_rust_bench_ns_per_pose"] = bench["ik_ns"]
+    buf = np.empty((a.ik_poses, 6))
+
+    def median_pass(f):
+        f()
+        times = []
+        for _ in range(5):
+            t0 = time.perf_counter()
+            f()
+            times.append(time.perf_counter() - t0)
+        return sorted(times)[2]
+
+    rounds = []
+    for _ in range(a.repeat):
+        bench = json.loads(subprocess.check_output([a.stewart, "bench", "--json"]))
+        t_py = median_pass(lambda: stewart.ik(g, poses, details=False, out=buf))
+        rounds.append((1e9 * t_py / a.ik_poses, bench["ik_batch_ns"], bench["ik_ns"]))
+    ratios = sorted(py / rust for py, rust, _ in rounds)
+    report["ik_python_ns_per_pose"] = min(r[0] for r in rounds)
+    report["ik_rust_batch_ns_per_pose"] = min(r[1] for r in rounds)
+    report["ik_rust_bench_ns_per_pose"] = min(r[2] for r in rounds)
+    report["ik_python_over_rust_rounds"] = ratios
+    report["ik_python_over_rust"] = ratios[len(ratios) // 2]
+    t_new, _ = best(lambda: stewart.ik(g, poses, details=False), a.repeat)
+    report["ik_python_new_array_ns_per_pose"] = 1e9 * t_new / a.ik_poses
     t_ikd, _ = best(lambda: stewart.ik(g, poses[:100_000]), max(1, a.repeat // 2))
     report["ik_details_python_ns_per_pose"] = 1e9 * t_ikd / 100_000
 
@@ -127,7 +153,6 @@ def main():
     report["fk_numpy_newton_ns_per_row"] = 1e9 * t_np / a.fk_rows
     report["fk_numpy_over_stewart"] = t_np / t_fk
     report["fk_python_over_rust_wall"] = report["fk_python_ns_per_row"] / report["fk_rust_batch_wall_ns_per_item"]
-    report["ik_python_over_rust"] = report["ik_python_ns_per_pose"] / report["ik_rust_bench_ns_per_pose"]
     print(json.dumps(report, indent=2))
 
 

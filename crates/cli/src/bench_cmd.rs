@@ -13,7 +13,7 @@ use serde::Serialize;
 use std::hint::black_box;
 use std::time::Instant;
 use stewart_kinematics::{
-    assembly, builtin_cpr, fk, leg_lengths, sample, Geometry, Isometry3, Vector3,
+    assembly, builtin_cpr, fk, leg_lengths, rows, sample, Geometry, Isometry3, Vector3,
 };
 
 /// Arguments of `stewart bench`.
@@ -34,6 +34,8 @@ pub struct BenchArgs {
 struct BenchOutput {
     poses: usize,
     ik_ns: f64,
+    ik_batch_rows: usize,
+    ik_batch_ns: f64,
     fk_newton_warm_ns: f64,
     fk_newton_cold_ns: f64,
     fk_constraints_us: f64,
@@ -72,6 +74,38 @@ pub fn run(args: &BenchArgs) -> CliResult {
             black_box(leg_lengths(&g, black_box(p)));
         })
     });
+    // The batch: `IK_BATCH_ROWS` pose rows in memory, in the layout of a numpy `(N, 7)`
+    // array, through the library's batch (checks, lengths, limit mask; parallel blocks).
+    let rows: Vec<f64> = poses
+        .iter()
+        .cycle()
+        .take(IK_BATCH_ROWS)
+        .flat_map(|p| {
+            let t = p.translation.vector;
+            let e = stewart_kinematics::pose::euler_parameters(&p.rotation);
+            [t.x, t.y, t.z, e[0], e[1], e[2], e[3]]
+        })
+        .collect();
+    let mut batch_lengths = vec![0.0; 6 * IK_BATCH_ROWS];
+    let mut within = vec![false; IK_BATCH_ROWS];
+    let mut batch_error = None;
+    let ik_batch_ns = median_pass(|| {
+        let start = Instant::now();
+        if let Err(e) = rows::ik_batch(
+            &g,
+            rows::PoseLayout::Quaternion,
+            black_box(&rows),
+            &mut batch_lengths,
+            &mut within,
+        ) {
+            batch_error = Some(e);
+        }
+        start.elapsed().as_nanos() as f64 / IK_BATCH_ROWS as f64
+    });
+    if let Some(e) = batch_error {
+        return Err(CliError::compute(format!("the IK batch failed: {e}")));
+    }
+    drop((rows, batch_lengths, within));
     let mut failed = 0usize;
     let fk_newton_warm_ns = median_pass(|| {
         time_per_item_zip(reps, &lengths, &warm, |l, w| {
@@ -139,6 +173,8 @@ pub fn run(args: &BenchArgs) -> CliResult {
     let out = BenchOutput {
         poses: args.poses,
         ik_ns,
+        ik_batch_rows: IK_BATCH_ROWS,
+        ik_batch_ns,
         fk_newton_warm_ns,
         fk_newton_cold_ns,
         fk_constraints_us,
@@ -150,6 +186,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
         output::print(&format!(
             "built-in robot, {} seeded poses (seed {})\n\
              ik                      {:>10.1} ns\n\
+             ik batch, 10^6 rows     {:>10.1} ns per row\n\
              fk newton, warm start   {:>10.1} ns\n\
              fk newton, cold (home)  {:>10.1} ns\n\
              fk constraints (eq. 4)  {:>10.2} us\n\
@@ -157,6 +194,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             args.poses,
             args.seed,
             out.ik_ns,
+            out.ik_batch_ns,
             out.fk_newton_warm_ns,
             out.fk_newton_cold_ns,
             out.fk_constraints_us,
@@ -181,6 +219,9 @@ fn generic_geometry(g: &Geometry, rng: &mut ChaCha8Rng) -> CliResult<Geometry> {
     let platform = g.platform().map(|p| jitter(&p));
     Geometry::new(base, platform, g.limits()).map_err(|e| CliError::compute(e.to_string()))
 }
+
+/// Rows of the IK batch figure (`ik_batch_ns`): the seeded set tiled.
+const IK_BATCH_ROWS: usize = 1_000_000;
 
 /// Timed passes per figure.
 const PASSES: usize = 5;

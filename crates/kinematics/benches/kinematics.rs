@@ -5,7 +5,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
-use stewart_kinematics::{builtin_cpr, fk, leg_lengths, sample, Isometry3};
+use stewart_kinematics::{builtin_cpr, fk, leg_lengths, rows, sample, Isometry3};
 
 fn poses(n: usize) -> Vec<Isometry3<f64>> {
     let g = builtin_cpr();
@@ -13,6 +13,22 @@ fn poses(n: usize) -> Vec<Isometry3<f64>> {
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
     (0..n)
         .map(|_| sample::workspace_pose(&g, &bx, &mut rng).unwrap())
+        .collect()
+}
+
+/// Rows of the IK batch.
+const BATCH: usize = 1_000_000;
+
+/// `n` rows `[x, y, z, qw, qx, qy, qz]` cycling through `ps`.
+fn pose_rows(ps: &[Isometry3<f64>], n: usize) -> Vec<f64> {
+    ps.iter()
+        .cycle()
+        .take(n)
+        .flat_map(|p| {
+            let t = p.translation.vector;
+            let e = stewart_kinematics::pose::euler_parameters(&p.rotation);
+            [t.x, t.y, t.z, e[0], e[1], e[2], e[3]]
+        })
         .collect()
 }
 
@@ -34,6 +50,27 @@ fn bench(c: &mut Criterion) {
             black_box(leg_lengths(&g, black_box(&ps[k])))
         })
     });
+    // The batch: 10^6 pose rows in memory (the set tiled), lengths and limit mask written
+    // into arrays allocated once, in parallel blocks; time per row = time / 10^6.
+    let rows = pose_rows(&ps, BATCH);
+    let mut lengths = vec![0.0; 6 * BATCH];
+    let mut within = vec![false; BATCH];
+    let mut group = c.benchmark_group("ik_batch");
+    group.sample_size(20);
+    group.throughput(criterion::Throughput::Elements(BATCH as u64));
+    group.bench_function("quaternion_rows_1e6", |b| {
+        b.iter(|| {
+            rows::ik_batch(
+                &g,
+                rows::PoseLayout::Quaternion,
+                black_box(&rows),
+                &mut lengths,
+                &mut within,
+            )
+            .unwrap()
+        })
+    });
+    group.finish();
     c.bench_function("fk_newton_warm", |b| {
         b.iter(|| {
             k = (k + 1) & (SET - 1);

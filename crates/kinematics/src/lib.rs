@@ -39,6 +39,7 @@ mod ik;
 mod jacobian;
 pub mod pose;
 pub mod reach;
+pub mod rows;
 pub mod sample;
 pub mod statics;
 pub mod workspace;

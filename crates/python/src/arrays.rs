@@ -4,22 +4,11 @@
 //! `> 0`), with the array's name and the row (from 0) in the message.
 
 use crate::error::{Fail, Res};
-use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use stewart_kinematics::fmt::number;
-use stewart_kinematics::{Isometry3, MAX_SIZE};
+use stewart_kinematics::rows;
+use stewart_kinematics::Isometry3;
 
-/// How far a quaternion's norm may be from 1, or a rotation block from orthonormal,
-/// before it is refused rather than normalized.
-pub const ROTATION_TOLERANCE: f64 = 1e-6;
-
-/// The layout of an array of poses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Layout {
-    /// Rows `[x, y, z, w, qx, qy, qz]`.
-    Quaternion,
-    /// Homogeneous 4×4 matrices.
-    Matrix,
-}
+pub use stewart_kinematics::rows::PoseLayout as Layout;
 
 /// An array of poses, read lazily row by row.
 #[derive(Clone, Copy, Debug)]
@@ -33,7 +22,8 @@ pub struct Poses<'a> {
     pub single: bool,
 }
 
-fn shape_text(shape: &[usize]) -> String {
+/// A shape as numpy prints it: `(3,)`, `(2, 6)`.
+pub fn shape_text(shape: &[usize]) -> String {
     let inner: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
     if inner.len() == 1 {
         format!("({},)", inner[0])
@@ -71,85 +61,27 @@ impl<'a> Poses<'a> {
         })
     }
 
+    /// The layout of the rows.
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    /// The flat data, `n` rows of the layout's width.
+    pub fn data(&self) -> &'a [f64] {
+        self.data
+    }
+
     /// The pose of row `k`, checked.
     pub fn get(&self, k: usize) -> Res<Isometry3<f64>> {
-        let name = self.name;
-        let bad = |what: String| Fail::input(format!("{name}: row {k}: {what}"));
-        match self.layout {
-            Layout::Quaternion => {
-                let v = &self.data[7 * k..7 * k + 7];
-                const COLS: [&str; 7] = ["x", "y", "z", "qw", "qx", "qy", "qz"];
-                check_finite(v, &COLS, &bad)?;
-                check_position(&v[..3], &COLS, &bad)?;
-                let q = nalgebra::Quaternion::new(v[3], v[4], v[5], v[6]);
-                let norm = q.norm();
-                if (norm - 1.0).abs() > ROTATION_TOLERANCE {
-                    return Err(bad(format!(
-                        "quaternion [qw, qx, qy, qz] has norm {}, not 1 (within {ROTATION_TOLERANCE:e})",
-                        number(norm)
-                    )));
-                }
-                Ok(Isometry3::from_parts(
-                    Translation3::new(v[0], v[1], v[2]),
-                    UnitQuaternion::new_normalize(q),
-                ))
-            }
-            Layout::Matrix => {
-                let v = &self.data[16 * k..16 * k + 16];
-                const COLS: [&str; 16] = [
-                    "[0, 0]", "[0, 1]", "[0, 2]", "[0, 3]", "[1, 0]", "[1, 1]", "[1, 2]", "[1, 3]",
-                    "[2, 0]", "[2, 1]", "[2, 2]", "[2, 3]", "[3, 0]", "[3, 1]", "[3, 2]", "[3, 3]",
-                ];
-                check_finite(v, &COLS, &bad)?;
-                check_position(&[v[3], v[7], v[11]], &["[0, 3]", "[1, 3]", "[2, 3]"], &bad)?;
-                if v[12] != 0.0 || v[13] != 0.0 || v[14] != 0.0 || v[15] != 1.0 {
-                    return Err(bad(format!(
-                        "the last row [{}, {}, {}, {}] of a homogeneous matrix must be [0, 0, 0, 1]",
-                        number(v[12]),
-                        number(v[13]),
-                        number(v[14]),
-                        number(v[15])
-                    )));
-                }
-                let r = Matrix3::new(v[0], v[1], v[2], v[4], v[5], v[6], v[8], v[9], v[10]);
-                let off = (r.transpose() * r - Matrix3::identity()).amax();
-                let det = r.determinant();
-                if off > ROTATION_TOLERANCE || det <= 0.0 {
-                    return Err(bad(format!(
-                        "the upper-left 3x3 block is not a rotation (max |RᵀR − I| = {}, det = {}; tolerance {ROTATION_TOLERANCE:e})",
-                        number(off),
-                        number(det)
-                    )));
-                }
-                let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
-                Ok(Isometry3::from_parts(
-                    Translation3::from(Vector3::new(v[3], v[7], v[11])),
-                    UnitQuaternion::new_normalize(q.into_inner()),
-                ))
-            }
-        }
+        let w = self.layout.width();
+        rows::pose_from_row(self.layout, &self.data[w * k..w * k + w])
+            .map_err(|e| Fail::input(format!("{}: row {k}: {e}", self.name)))
     }
-}
 
-fn check_finite(v: &[f64], cols: &[&str], bad: &impl Fn(String) -> Fail) -> Res<()> {
-    for (x, c) in v.iter().zip(cols) {
-        if !x.is_finite() {
-            return Err(bad(format!("{c} = {} must be a finite number", number(*x))));
-        }
+    /// The error of `ik_batch` as the binding's message.
+    pub fn batch_error(&self, e: rows::BatchError) -> Fail {
+        Fail::input(format!("{}: {e}", self.name))
     }
-    Ok(())
-}
-
-fn check_position(v: &[f64], cols: &[&str], bad: &impl Fn(String) -> Fail) -> Res<()> {
-    for (x, c) in v.iter().zip(cols) {
-        if x.abs() > MAX_SIZE {
-            return Err(bad(format!(
-                "{c} = {} must be of magnitude at most {MAX_SIZE:e}",
-                number(*x)
-            )));
-        }
-    }
-    Ok(())
 }
 
 /// Leg lengths `(N, 6)`.

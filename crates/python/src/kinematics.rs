@@ -2,13 +2,16 @@
 //! `stewart fk --batch` is, every assembly mode, the leg Jacobian and the singularity
 //! measures. The work runs with the interpreter's lock released, in parallel blocks.
 
-use crate::arrays::{first_error, write_matrix, write_pose7, Lengths, Poses};
+use crate::arrays::{first_error, shape_text, write_matrix, write_pose7, Lengths, Poses};
 use crate::error::{Fail, Res};
 use crate::geometry::PyGeometry;
-use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
+use stewart_kinematics::rows;
 use stewart_kinematics::workspace::{margins, Limit, Limits};
 use stewart_kinematics::{assembly, fk as kfk, Geometry, Isometry3};
 
@@ -98,7 +101,11 @@ struct IkDetail {
 /// `ik(geometry, poses, details, max_joint_angle_deg, leg_radius, max_condition)` → dict
 /// of arrays.
 #[pyfunction]
-#[pyo3(signature = (geometry, poses, details = true, max_joint_angle_deg = 90.0, leg_radius = 0.025, max_condition = stewart_kinematics::DEFAULT_SINGULAR_CONDITION))]
+///
+/// `out`, when given, is a C-contiguous, writable float64 `(N, 6)` array that receives
+/// the lengths and is returned as `lengths` (no new array is allocated for them).
+#[pyo3(signature = (geometry, poses, details = true, max_joint_angle_deg = 90.0, leg_radius = 0.025, max_condition = stewart_kinematics::DEFAULT_SINGULAR_CONDITION, out = None))]
+#[allow(clippy::too_many_arguments)]
 pub fn ik<'py>(
     py: Python<'py>,
     geometry: &PyGeometry,
@@ -107,6 +114,7 @@ pub fn ik<'py>(
     max_joint_angle_deg: f64,
     leg_radius: f64,
     max_condition: f64,
+    out: Option<Bound<'py, PyArrayDyn<f64>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let g = &geometry.g;
     let limits = ik_limits(g, max_joint_angle_deg, leg_radius, max_condition)?;
@@ -114,10 +122,35 @@ pub fn ik<'py>(
     let data = slice("poses", &poses)?;
     let p = Poses::new("poses", &shape, data, false)?;
     let n = p.n;
-    let (lengths, detail) = py.detach(|| -> Res<_> {
-        let lengths = per_pose::<6>(&p, |pose, out| {
-            out.copy_from_slice(&stewart_kinematics::leg_lengths(g, pose))
-        })?;
+    let lengths_array: Bound<'py, PyArrayDyn<f64>> = match out {
+        Some(a) => {
+            if a.shape() != [n, 6] {
+                return Err(Fail::input(format!(
+                    "out: shape {} must be ({n}, 6), one row of leg lengths per pose",
+                    shape_text(a.shape())
+                ))
+                .into());
+            }
+            if !a.is_c_contiguous() {
+                return Err(Fail::input(
+                    "out: the array must be C-contiguous float64 (numpy.empty((N, 6)))",
+                )
+                .into());
+            }
+            a
+        }
+        None => PyArrayDyn::<f64>::zeros(py, vec![n, 6], false),
+    };
+    let mut lengths_rw = lengths_array
+        .try_readwrite()
+        .map_err(|_| Fail::input("out: the array is not writable, or is in use"))?;
+    let lengths = lengths_rw
+        .as_slice_mut()
+        .map_err(|_| Fail::input("out: the array must be C-contiguous"))?;
+    let mut within = vec![false; n];
+    let detail = py.detach(|| -> Res<_> {
+        rows::ik_batch(g, p.layout(), p.data(), lengths, &mut within)
+            .map_err(|e| p.batch_error(e))?;
         let detail: Vec<IkDetail> = if details {
             (0..n)
                 .into_par_iter()
@@ -151,14 +184,11 @@ pub fn ik<'py>(
         } else {
             Vec::new()
         };
-        Ok((lengths, detail))
+        Ok(detail)
     })?;
-    let within: Vec<bool> = lengths
-        .chunks_exact(6)
-        .map(|l| stewart_kinematics::within_limits(g, &[l[0], l[1], l[2], l[3], l[4], l[5]]))
-        .collect();
+    drop(lengths_rw);
     let out = PyDict::new(py);
-    out.set_item("lengths", array(py, lengths, [n, 6])?)?;
+    out.set_item("lengths", lengths_array)?;
     out.set_item("within_limits", within.into_pyarray(py))?;
     if details {
         out.set_item(

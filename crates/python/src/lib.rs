@@ -31,6 +31,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulations::climb_scene, m)?)?;
     m.add_function(wrap_pyfunction!(simulations::suspension_geometry, m)?)?;
     m.add_function(wrap_pyfunction!(simulations::suspension, m)?)?;
+    m.add_function(wrap_pyfunction!(simulations::suspension_view, m)?)?;
     m.add_function(wrap_pyfunction!(simulations::export_mjcf, m)?)?;
     m.add_function(wrap_pyfunction!(toml_value::to_toml, m)?)?;
     m.add(

@@ -4,7 +4,7 @@
 
 use crate::error::{Fail, Res};
 use crate::geometry::PyGeometry;
-use numpy::{IntoPyArray, PyArrayMethods};
+use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::json;
@@ -372,11 +372,7 @@ pub fn suspension<'py>(
     seed: Option<u64>,
     duration: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut file = match source(kind, value, origin)? {
-        Source::Default => stewart_formats::suspension::scenario(None).map_err(Fail::from)?,
-        Source::Arg(p) => stewart_formats::suspension::scenario(Some(&p)).map_err(Fail::from)?,
-        Source::Text(t, o) => stewart_formats::suspension::parse(&t, &o).map_err(Fail::from)?,
-    };
+    let mut file = suspension_file(kind, value, origin)?;
     let origin = file.lines.origin().to_string();
     if let Some(d) = duration {
         if !(d.is_finite() && d > 0.0 && d <= 1e6) {
@@ -587,13 +583,133 @@ pub fn suspension_geometry(
     value: Option<String>,
     origin: Option<String>,
 ) -> PyResult<PyGeometry> {
-    let file = match source(kind, value, origin)? {
-        Source::Default => stewart_formats::suspension::scenario(None).map_err(Fail::from)?,
-        Source::Arg(p) => stewart_formats::suspension::scenario(Some(&p)).map_err(Fail::from)?,
-        Source::Text(t, o) => stewart_formats::suspension::parse(&t, &o).map_err(Fail::from)?,
-    };
+    let file = suspension_file(kind, value, origin)?;
     Ok(PyGeometry {
         g: file.scenario.geometry.clone(),
         origin: format!("{} (robot)", file.lines.origin()),
     })
+}
+
+/// The suspension scenario a source names, read as `stewart suspension` reads it.
+fn suspension_file(
+    kind: &str,
+    value: Option<String>,
+    origin: Option<String>,
+) -> Res<stewart_formats::suspension::SuspensionScenario> {
+    Ok(match source(kind, value, origin)? {
+        Source::Default => stewart_formats::suspension::scenario(None)?,
+        Source::Arg(p) => stewart_formats::suspension::scenario(Some(&p))?,
+        Source::Text(t, o) => stewart_formats::suspension::parse(&t, &o)?,
+    })
+}
+
+/// `suspension_view(kind, value, origin, base_offset, base_rotation_deg, platform_error,
+/// platform_rotation_error_deg, points)`: the 3D scene at every row of a suspension run's
+/// time series (`(T, 3)` columns of `timeseries.csv`): the joints of both rings
+/// `(T, 6, 3)`, every cable's shape `(T, C, points, 3)` (NaN where its catenary has no
+/// solution), the anchors `(C, 3)`, the cables' kinds, and the car's design position
+/// `origin` (3,), all global, m.
+#[pyfunction]
+#[pyo3(signature = (kind, value, origin, base_offset, base_rotation_deg, platform_error, platform_rotation_error_deg, points = 24))]
+#[allow(clippy::too_many_arguments)]
+pub fn suspension_view<'py>(
+    py: Python<'py>,
+    kind: &str,
+    value: Option<String>,
+    origin: Option<String>,
+    base_offset: PyReadonlyArrayDyn<'py, f64>,
+    base_rotation_deg: PyReadonlyArrayDyn<'py, f64>,
+    platform_error: PyReadonlyArrayDyn<'py, f64>,
+    platform_rotation_error_deg: PyReadonlyArrayDyn<'py, f64>,
+    points: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    use stewart_suspension::view;
+    let file = suspension_file(kind, value, origin)?;
+    let origin = file.lines.origin().to_string();
+    let columns = [
+        ("base_offset", &base_offset),
+        ("base_rotation_deg", &base_rotation_deg),
+        ("platform_error", &platform_error),
+        ("platform_rotation_error_deg", &platform_rotation_error_deg),
+    ];
+    let rows = base_offset.shape().first().copied().unwrap_or(0);
+    let mut data = Vec::with_capacity(4);
+    for (name, a) in columns {
+        let shape = a.shape();
+        if shape != [rows, 3] {
+            return Err(Fail::input(format!(
+                "{name}: shape {} must be ({rows}, 3)",
+                crate::arrays::shape_text(shape)
+            ))
+            .into());
+        }
+        let v = a
+            .as_slice()
+            .map_err(|_| Fail::input(format!("{name}: the array must be C-contiguous")))?;
+        if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+            return Err(Fail::input(format!("{name}: {x} must be a finite number")).into());
+        }
+        data.push(v);
+    }
+    if !(2..=1000).contains(&points) {
+        return Err(Fail::input(format!("points = {points} must lie between 2 and 1000")).into());
+    }
+    let row = |v: &[f64], k: usize| [v[3 * k], v[3 * k + 1], v[3 * k + 2]];
+    let (sys, ring1, ring2, cables) = py.detach(|| -> Res<_> {
+        let sys = stewart_suspension::build::build(&file.scenario)
+            .map_err(|e| suspension_error(&origin, e))?;
+        let nc = sys.model.cables.len();
+        let mut ring1 = Vec::with_capacity(rows * 18);
+        let mut ring2 = Vec::with_capacity(rows * 18);
+        let mut cables = Vec::with_capacity(rows * nc * points * 3);
+        for k in 0..rows {
+            let car = view::car_pose(&sys, row(data[0], k), row(data[1], k));
+            let r2 = view::ring2_pose(&sys, row(data[2], k), row(data[3], k));
+            let s = view::scene(&sys, &car, &r2, points);
+            ring1.extend(s.ring1_joints.iter().flat_map(|p| [p.x, p.y, p.z]));
+            ring2.extend(s.ring2_joints.iter().flat_map(|p| [p.x, p.y, p.z]));
+            for c in &s.cables {
+                if c.is_empty() {
+                    cables.extend(std::iter::repeat_n(f64::NAN, 3 * points));
+                } else {
+                    cables.extend(c.iter().flat_map(|p| [p.x, p.y, p.z]));
+                }
+            }
+        }
+        Ok((sys, ring1, ring2, cables))
+    })?;
+    let nc = sys.model.cables.len();
+    let out = PyDict::new(py);
+    let o = sys.design.car.translation.vector;
+    out.set_item("origin", vec![o.x, o.y, o.z].into_pyarray(py))?;
+    out.set_item(
+        "ring1_joints",
+        ring1.into_pyarray(py).reshape([rows, 6, 3])?,
+    )?;
+    out.set_item(
+        "ring2_joints",
+        ring2.into_pyarray(py).reshape([rows, 6, 3])?,
+    )?;
+    out.set_item(
+        "cables",
+        cables.into_pyarray(py).reshape([rows, nc, points, 3])?,
+    )?;
+    let anchors: Vec<f64> = sys
+        .model
+        .cables
+        .iter()
+        .flat_map(|c| [c.anchor.x, c.anchor.y, c.anchor.z])
+        .collect();
+    out.set_item("anchors", anchors.into_pyarray(py).reshape([nc, 3])?)?;
+    let kinds: Vec<&str> = sys
+        .model
+        .cables
+        .iter()
+        .map(|c| match c.kind {
+            stewart_suspension::cable::CableKind::Suspension => "suspension",
+            stewart_suspension::cable::CableKind::Stabilizing => "stabilizing",
+        })
+        .collect();
+    out.set_item("cable_kinds", kinds)?;
+    Ok(out)
 }

@@ -188,3 +188,25 @@ def test_geometry_errors_have_the_binary_messages(binary: Bin, tmp_path) -> None
         stewart.Geometry.from_joints(G.base, G.platform, 0.4)
     with pytest.raises(stewart.InputError, match=r"^geometry dict: line 3: unknown key joints.lenght in \[joints\]"):
         stewart.Geometry.from_dict({"joints": {"base": G.base, "platform": G.platform, "lenght": 1}})
+
+
+@pytest.mark.parametrize(
+    "out, message",
+    [
+        (np.empty((3, 6)), r"out: shape \(3, 6\) must be \(2, 6\)"),
+        (np.empty((2, 6), dtype=np.float32), "out: dtype float32 is not a float64 numpy array"),
+        ([[0.0] * 6] * 2, "out: list is not a float64 numpy array"),
+        (np.empty((6, 2)).T, "out: the array must be C-contiguous and writable"),
+    ],
+)
+def test_bad_out_arrays_are_refused(out, message) -> None:
+    poses = np.array([[0.0, 0.0, 0.62, 1.0, 0.0, 0.0, 0.0]] * 2)
+    with pytest.raises(stewart.InputError, match=message):
+        stewart.ik(G, poses, out=out)
+
+
+def test_a_read_only_out_array_is_refused() -> None:
+    out = np.empty((1, 6))
+    out.flags.writeable = False
+    with pytest.raises(stewart.InputError, match="writable"):
+        stewart.ik(G, np.array([[0.0, 0.0, 0.62, 1.0, 0.0, 0.0, 0.0]]), out=out)

@@ -159,3 +159,17 @@ def test_geometry_sources_agree(binary: Bin, tmp_path) -> None:
     want = binary.json("ik", "--geometry", path, "--pose", pose)
     p7, _ = poses_from_xyzrpy([[0.01, 0.02, 0.63, 1, 2, 3]])
     np.testing.assert_allclose(stewart.ik(path, p7).lengths[0], want["lengths"], atol=1e-13)
+
+
+def test_ik_writes_into_out_the_lengths_it_returns() -> None:
+    p7, h = poses_from_xyzrpy(reachable_xyzrpy(3000, seed=5))  # three parallel blocks
+    want = stewart.ik(G, p7, details=False)
+    buf = np.full((3000, 6), np.nan)
+    got = stewart.ik(G, h, details=False, out=buf)
+    assert got.lengths is buf
+    np.testing.assert_allclose(buf, want.lengths, rtol=0, atol=1e-14)
+    np.testing.assert_array_equal(got.within_limits, want.within_limits)
+    # With the details too, and reused for a second batch.
+    again = stewart.ik(G, p7, out=buf)
+    assert again.lengths is buf and again.feasible is not None
+    np.testing.assert_array_equal(buf, want.lengths)

@@ -68,6 +68,32 @@ def test_suspension_recording(tmp_path) -> None:
     got = np.concatenate([np.atleast_1d(v) for v in df[col].dropna()])
     want = np.linalg.norm(np.stack([r.timeseries[f"platform_e{c}_m"] for c in "xyz"], -1), axis=1)
     np.testing.assert_allclose(np.unique(got), np.unique(want), rtol=0, atol=1e-12)
+    # The twelve cables, each ending at its anchor, drawn from the cabin's design position.
+    view = r.view()
+    cables = [c for c in columns_of(df, "/world/cables") if "LineStrips3D:strips" in c][0]
+    last = df.sort_values("time")[cables].dropna().iloc[-1]
+    strips = np.array([[np.asarray(pt, dtype=float) for pt in strip] for strip in last])
+    assert strips.shape == (12, 24, 3)
+    np.testing.assert_allclose(strips[:, -1], view["anchors"] - view["origin"], rtol=1e-6, atol=1e-3)
+    np.testing.assert_allclose(strips, view["cables"][-1] - view["origin"], rtol=1e-6, atol=1e-3)
+
+
+def test_the_view_places_the_legs_at_their_recorded_lengths() -> None:
+    r = stewart.suspension(controller="fused", duration=2.0)
+    v = r.view(points=12)
+    n = len(r.timeseries["time_s"])
+    assert v["ring1_joints"].shape == (n, 6, 3) and v["cables"].shape == (n, 12, 12, 3)
+    drawn = np.linalg.norm(v["ring2_joints"] - v["ring1_joints"], axis=2)
+    want = np.column_stack([r.timeseries[f"l{i + 1}_m"] for i in range(6)])
+    np.testing.assert_allclose(drawn, want, rtol=0, atol=1e-9)
+    # Every cable starts at the cabin and ends at its anchor; the suspension cables sag.
+    np.testing.assert_allclose(v["cables"][:, :, -1], np.broadcast_to(v["anchors"], (n, 12, 3)), atol=1e-6)
+    sag = [
+        0.5 * (c[0, 2] + c[-1, 2]) - c[len(c) // 2, 2]
+        for c, k in zip(v["cables"][0], v["cable_kinds"])
+        if k == "suspension"
+    ]
+    assert len(sag) == 8 and min(sag) > 0.1, sag
 
 
 def test_python_m_stewart_viz_reads_the_binary_files(binary, tmp_path) -> None:
@@ -79,5 +105,12 @@ def test_python_m_stewart_viz_reads_the_binary_files(binary, tmp_path) -> None:
     df = read_back(out / "run.rrd")
     assert columns_of(df, "/world/legs") and columns_of(df, "/world/ring2/rays")
     assert columns_of(df, "/legs/l6")
+    s_out = tmp_path / "suspension"
+    r = binary.run("suspension", "--duration", "1", "--out", s_out)
+    assert r.returncode == 0, r.stderr
+    p = subprocess.run([sys.executable, "-m", "stewart.viz", str(s_out)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    df = read_back(s_out / "run.rrd")
+    assert columns_of(df, "/world/cables") and columns_of(df, "/world/receiver")
     p = subprocess.run([sys.executable, "-m", "stewart.viz", str(tmp_path / "nothing")], capture_output=True, text=True)
     assert p.returncode == 2 and p.stderr.startswith("error: ")

@@ -162,6 +162,56 @@ impl Cable {
         })
     }
 
+    /// The cable's shape from its attachment at the global point `p` to its anchor:
+    /// `n ≥ 2` points evenly spaced in unstretched length `s`. A weighted cable's points
+    /// are those of its elastic catenary (the span of the catenary's first `s` metres
+    /// under the same end force, Irvine's equations in [`crate::catenary`]), a weightless
+    /// cable's lie on the chord. `None` when the catenary has no solution.
+    ///
+    /// ```
+    /// use stewart_suspension::cable::{Cable, CableKind};
+    /// use nalgebra::Vector3;
+    /// let c = Cable {
+    ///     kind: CableKind::Suspension,
+    ///     anchor: Vector3::new(300.0, 0.0, 200.0),
+    ///     attachment: Vector3::zeros(),
+    ///     unstretched: 370.0,
+    ///     ea: 1.2e9,
+    ///     weight: 200.0,
+    ///     damping: 0.0,
+    ///     warm: None,
+    /// };
+    /// let pts = c.shape(&Vector3::new(0.0, 0.0, 140.0), 33).unwrap();
+    /// // It ends at the anchor and sags below the chord.
+    /// assert!((pts[32] - c.anchor).norm() < 1e-6);
+    /// let mid_chord = 0.5 * (pts[0] + pts[32]);
+    /// assert!(pts[16].z < mid_chord.z - 1.0);
+    /// ```
+    pub fn shape(&self, p: &Vector3<f64>, n: usize) -> Option<Vec<Vector3<f64>>> {
+        let n = n.max(2);
+        let last = (n - 1) as f64;
+        if self.weight <= 0.0 {
+            return Some(
+                (0..n)
+                    .map(|k| p + (self.anchor - p) * (k as f64 / last))
+                    .collect(),
+            );
+        }
+        let (e, l, h) = span_of(&self.anchor, p);
+        let f = self.end_force(l, h)?;
+        let mut pts = Vec::with_capacity(n);
+        pts.push(*p);
+        for k in 1..n {
+            let part = Catenary {
+                unstretched: self.unstretched * k as f64 / last,
+                ..self.catenary()
+            };
+            let (span, _) = part.span(f.horizontal, f.vertical);
+            pts.push(p + e * span.x + Vector3::z() * span.y);
+        }
+        Some(pts)
+    }
+
     /// Elastic and gravitational energy of the cable, J: `Ψ + W z_B` of the catenary
     /// (strain energy plus `∫ w z ds`), or `½ k (L − L_u)²` for a weightless taut cable.
     pub fn energy(&self, car: &Snapshot) -> Option<f64> {

@@ -82,3 +82,4 @@ pub mod sensor;
 pub mod sim;
 pub mod spectrum;
 pub mod stability;
+pub mod view;

@@ -132,11 +132,23 @@ def ik(
     max_joint_angle_deg: float = 90.0,
     leg_radius: float = 0.025,
     max_condition: float = DEFAULT_SINGULAR_CONDITION,
+    out: Optional[F64] = None,
 ) -> IkResult:
     """Leg lengths of ``(N, 7)`` or ``(N, 4, 4)`` poses (seed eqs. 2–3), with the
     actuator-limit mask and, unless ``details=False``, the margins to every limit
     (as ``stewart ik`` reports them, with its defaults), the condition number and the
     joint angles.
+
+    ``out``, when given, is a writable, C-contiguous float64 ``(N, 6)`` array that
+    receives the lengths and is returned as ``lengths``: repeated calls over large
+    batches then allocate no new array for them.
+
+    >>> import numpy as np, stewart
+    >>> g = stewart.Geometry.builtin()
+    >>> buf = np.empty((2, 6))
+    >>> poses = np.array([[0.0, 0.0, 0.62, 1.0, 0.0, 0.0, 0.0]] * 2)
+    >>> stewart.ik(g, poses, details=False, out=buf).lengths is buf
+    True
 
     >>> import numpy as np, stewart
     >>> g = stewart.Geometry.builtin()
@@ -152,8 +164,21 @@ def ik(
         float(max_joint_angle_deg),
         float(leg_radius),
         float(max_condition),
+        _out_array("out", out),
     )
     return IkResult(**d)
+
+
+def _out_array(name: str, out: Any) -> Optional[F64]:
+    """``out`` checked to be written in place: no conversion, which would write a copy."""
+    if out is None:
+        return None
+    if not isinstance(out, np.ndarray) or out.dtype != np.float64:
+        kind = type(out).__name__ if not isinstance(out, np.ndarray) else f"dtype {out.dtype}"
+        raise InputError(f"{name}: {kind} is not a float64 numpy array (numpy.empty((N, 6)))")
+    if not out.flags.c_contiguous or not out.flags.writeable:
+        raise InputError(f"{name}: the array must be C-contiguous and writable (numpy.empty((N, 6)))")
+    return out
 
 
 def fk(

@@ -48,6 +48,7 @@ def ik(
     max_joint_angle_deg: float = ...,
     leg_radius: float = ...,
     max_condition: float = ...,
+    out: Optional[_F64] = ...,
 ) -> Dict[str, Any]: ...
 def fk(
     geometry: Geometry,
@@ -100,3 +101,13 @@ def climb_scene(
 def suspension_geometry(
     kind: str, value: Optional[str] = ..., origin: Optional[str] = ...
 ) -> Geometry: ...
+def suspension_view(
+    kind: str,
+    value: Optional[str],
+    origin: Optional[str],
+    base_offset: _F64,
+    base_rotation_deg: _F64,
+    platform_error: _F64,
+    platform_rotation_error_deg: _F64,
+    points: int = ...,
+) -> Dict[str, Any]: ...

@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _native
+from ._arrays import F64
 from ._geometry import Geometry, GeometryLike, as_geometry
 from .errors import InputError
 
@@ -123,6 +124,41 @@ class SuspensionResult:
         """``timeseries`` as a pandas DataFrame (pandas must be installed)."""
         return _table(self.timeseries)
 
+    def view(self, points: int = 24) -> Dict[str, Any]:
+        """The 3D scene at every row of ``timeseries``, global coordinates in metres:
+        ``ring1_joints`` and ``ring2_joints`` ``(T, 6, 3)`` (the legs run between them),
+        ``cables`` ``(T, C, points, 3)`` (each cable's elastic catenary from the cabin
+        to its anchor; NaN where it has no solution), ``anchors`` ``(C, 3)``,
+        ``cable_kinds`` and ``origin``, the cabin's design position (3,).
+
+        >>> import numpy as np, stewart
+        >>> r = stewart.suspension(controller="fused", duration=0.5)
+        >>> v = r.view(points=8)
+        >>> v["cables"].shape[1:], np.allclose(v["cables"][0, :, -1], v["anchors"])
+        ((12, 8, 3), True)
+        """
+        src = self.scene.get("source")
+        if src is None:
+            raise InputError("view: this result does not say which scenario it ran")
+        ts = self.timeseries
+
+        def cols(names: List[str]) -> F64:
+            return np.ascontiguousarray(np.column_stack([np.asarray(ts[n], dtype=float) for n in names]))
+
+        kind, value, origin = src
+        return dict(
+            _native.suspension_view(
+                kind,
+                value,
+                origin,
+                cols(["base_dx_m", "base_dy_m", "base_dz_m"]),
+                cols(["base_rx_deg", "base_ry_deg", "base_rz_deg"]),
+                cols(["platform_ex_m", "platform_ey_m", "platform_ez_m"]),
+                cols(["platform_rx_deg", "platform_ry_deg", "platform_rz_deg"]),
+                int(points),
+            )
+        )
+
 
 def _wrap_scene(scene: Dict[str, Any]) -> Dict[str, Any]:
     if "geometry" in scene:
@@ -195,10 +231,12 @@ def suspension(
     d = _native.suspension(
         kind, value, origin, controller, seed, None if duration is None else float(duration)
     )
+    scene = _wrap_scene(d["scene"])
+    scene["source"] = (kind, value, origin)
     return SuspensionResult(
         summary=json.loads(d["summary_json"]),
         timeseries=d["timeseries"],
-        scene=_wrap_scene(d["scene"]),
+        scene=scene,
     )
 
 

@@ -53,7 +53,9 @@ def load(directory: Path, scenario: Optional[str] = None) -> Any:
     if (directory / "timeseries.csv").exists():
         g = Geometry(_native.suspension_geometry(kind, value, origin))
         return SuspensionResult(
-            summary=summary, timeseries=_columns(directory / "timeseries.csv"), scene={"geometry": g}
+            summary=summary,
+            timeseries=_columns(directory / "timeseries.csv"),
+            scene={"geometry": g, "source": (kind, value, origin)},
         )
     raise StewartError(f"{directory}: neither poses.csv (a climb) nor timeseries.csv (a suspension run)")
 
