@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::json;
 use std::path::{Path, PathBuf};
-use stewart_climb::correction::CorrectionMethod;
+use stewart_climb::protocol::correction_name;
 use stewart_climb::ClimbError;
 use stewart_kinematics::Isometry3;
 use stewart_suspension::config::ControllerKind;
@@ -36,15 +36,6 @@ fn source(kind: &str, value: Option<String>, origin: Option<String>) -> Res<Sour
         _ => Err(Fail::input(format!(
             "scenario source {kind:?} is not known"
         ))),
-    }
-}
-
-fn correction_name(m: CorrectionMethod) -> &'static str {
-    match m {
-        CorrectionMethod::ThreePoints => "three_points",
-        CorrectionMethod::TwoPoints => "two_points",
-        CorrectionMethod::OnePoint => "one_point",
-        CorrectionMethod::None => "none",
     }
 }
 

@@ -1,7 +1,7 @@
 //! `stewart suspension envelope`: the receivers' RMS errors against the mean wind speed and
 //! the base sensor's latency, one run per pair, in parallel.
 
-use super::{library_error, parse_controller, scenario_file, CliError, CliResult};
+use super::{library_error, parse_controller, CliError, CliResult};
 use crate::output;
 use crate::plot::{draw_legend, labelled_line, linear_chart, plot_error, write_svg, Axes, Frame};
 use crate::progress::{self, Count};
@@ -82,15 +82,7 @@ pub fn run(a: &EnvelopeArgs) -> CliResult {
             "--winds × --latencies = {runs} runs, at most {MAX_RUNS}"
         )));
     }
-    let mut loaded = scenario_file::load(a.scenario.as_deref())?;
-    if let Some(d) = a.duration {
-        if !(d.is_finite() && d > 0.0 && d <= 1e6) {
-            return Err(CliError::input(format!(
-                "--duration = {d} must be a number of seconds in (0, 1e6]"
-            )));
-        }
-        loaded.set_duration(d)?;
-    }
+    let loaded = super::load_scenario(a.scenario.as_deref(), a.duration)?;
     let seed = a.seed.unwrap_or(loaded.scenario.simulation.seed);
     let kind = match &a.controller {
         Some(n) => parse_controller(n)?,

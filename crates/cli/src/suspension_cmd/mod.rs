@@ -102,10 +102,13 @@ fn library_error(origin: &str, e: SuspensionError) -> CliError {
     }
 }
 
-/// Loads, overrides and builds the scenario.
-fn prepare(c: &CommonArgs) -> CliResult<(System, scenario_file::Loaded, RunOptionsBase)> {
-    let mut loaded = scenario_file::load(c.scenario.as_deref())?;
-    if let Some(d) = c.duration {
+/// Loads the scenario (the built-in one without a path) and applies `--duration`.
+fn load_scenario(
+    path: Option<&std::path::Path>,
+    duration: Option<f64>,
+) -> CliResult<scenario_file::Loaded> {
+    let mut loaded = scenario_file::load(path)?;
+    if let Some(d) = duration {
         if !(d.is_finite() && d > 0.0 && d <= 1e6) {
             return Err(CliError::input(format!(
                 "--duration = {d} must be a number of seconds in (0, 1e6]"
@@ -113,6 +116,12 @@ fn prepare(c: &CommonArgs) -> CliResult<(System, scenario_file::Loaded, RunOptio
         }
         loaded.set_duration(d)?;
     }
+    Ok(loaded)
+}
+
+/// Loads, overrides and builds the scenario.
+fn prepare(c: &CommonArgs) -> CliResult<(System, scenario_file::Loaded, RunOptionsBase)> {
+    let mut loaded = load_scenario(c.scenario.as_deref(), c.duration)?;
     let seed = c.seed.unwrap_or(loaded.scenario.simulation.seed);
     loaded.scenario.simulation.seed = seed;
     let sys = build(&loaded.scenario).map_err(|e| library_error(&loaded.origin, e))?;
