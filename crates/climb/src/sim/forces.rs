@@ -110,11 +110,10 @@ impl Sim<'_> {
         let Some(held) = hold(&st, &m, ring.other()) else {
             return;
         };
-        let (_, r_this, offset) = self.axis_at(ring);
-        let (_, r_other, _) = self.axis_at(ring.other());
-        let mut radius = [0.0; 2];
-        radius[ring.index()] = r_this;
-        radius[ring.other().index()] = r_other;
+        // The structure at each ring, projected once: [ring 1, ring 2].
+        let at = [Ring::One, Ring::Two].map(|r| self.axis_at(r));
+        let offset = at[ring.index()].2;
+        let radius = at.map(|(_, r, _)| r);
         let Some(df) = fit_up(&st, &m, ring, &offset, radius) else {
             return;
         };
@@ -122,7 +121,7 @@ impl Sim<'_> {
         // Either clamp alone could be the one to hold next: the larger need.
         let need = [ring, ring.other()]
             .map(|c| {
-                let (axis, radius, _) = self.axis_at(c);
+                let (axis, radius, _) = at[c.index()];
                 clamp_load(&st, &m, c, &axis, radius).normal_force_n
             })
             .into_iter()
