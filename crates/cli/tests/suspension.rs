@@ -289,7 +289,8 @@ fn envelope_cells_are_the_single_runs_of_their_wind_and_latency() {
     );
     assert_eq!(v["runs"], 4);
     assert_eq!(v["completed"], 4);
-    assert_eq!(v["controller"], "fused");
+    assert_eq!(v["controllers"], serde_json::json!(["fused"]));
+    assert_eq!(v["seeds"], serde_json::json!([1]));
     let grid = v["grid"].as_array().unwrap();
     let cell = |w: f64, l: f64| {
         grid.iter()
@@ -329,6 +330,74 @@ fn envelope_cells_are_the_single_runs_of_their_wind_and_latency() {
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
             .unwrap();
     assert_eq!(disk["grid"], v["grid"]);
+}
+
+#[test]
+fn envelope_over_controllers_and_seeds_reports_the_worst_seed_and_where_the_spec_is_lost() {
+    let v = common::json_stdout(common::stewart().args([
+        "suspension",
+        "envelope",
+        "--controller",
+        "fused,none",
+        "--seed",
+        "1,7",
+        "--winds",
+        "10,20",
+        "--latencies",
+        "0.24",
+        "--duration",
+        "15",
+        "--json",
+    ]));
+    assert_eq!(v["runs"], 8);
+    assert_eq!(v["controllers"], serde_json::json!(["fused", "none"]));
+    let grid = v["grid"].as_array().unwrap();
+    let rms = |k: &str, w: f64, seed: u64| {
+        grid.iter()
+            .find(|c| c["controller"] == k && c["wind_m_per_s"] == w && c["seed"] == seed)
+            .unwrap()["rms_position_error_m"]
+            .as_f64()
+            .unwrap()
+    };
+    // The two seeds are different winds: different errors.
+    assert_ne!(rms("fused", 20.0, 1), rms("fused", 20.0, 7));
+    // A seed-7 cell is the plain run with seed 7.
+    let single = common::json_stdout(common::stewart().args([
+        "suspension",
+        "--duration",
+        "15",
+        "--seed",
+        "7",
+        "--json",
+    ]));
+    assert_eq!(
+        rms("fused", 20.0, 7),
+        single["platform"]["rms_position_error_m"].as_f64().unwrap()
+    );
+    let by = v["by_controller"].as_array().unwrap();
+    let fused = by.iter().find(|c| c["controller"] == "fused").unwrap();
+    let worst = fused["worst_over_seeds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["wind_m_per_s"] == 20.0)
+        .unwrap();
+    assert_eq!(
+        worst["worst_rms_position_error_m"].as_f64().unwrap(),
+        rms("fused", 20.0, 1).max(rms("fused", 20.0, 7))
+    );
+    assert_eq!(fused["meets_spec_everywhere"], true);
+    assert_eq!(fused["spec_lost_at_wind_m_per_s"], serde_json::Value::Null);
+    assert_eq!(fused["max_wind_meeting_spec_m_per_s"], 20.0);
+    // With the legs locked the receivers ride the car: lost from the lightest wind.
+    let none = by.iter().find(|c| c["controller"] == "none").unwrap();
+    assert_eq!(none["meets_spec_everywhere"], false);
+    assert_eq!(none["spec_lost_at_wind_m_per_s"], 10.0);
+    assert_eq!(none["spec_lost_at_latency_s"], 0.24);
+    assert_eq!(
+        none["max_wind_meeting_spec_m_per_s"],
+        serde_json::Value::Null
+    );
 }
 
 #[test]
