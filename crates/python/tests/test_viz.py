@@ -62,7 +62,7 @@ def test_suspension_recording(tmp_path) -> None:
     path = tmp_path / "s.rrd"
     viz.save(r, str(path))
     df = read_back(path)
-    for entity in ["/world/cabin", "/world/receiver", "/world/legs", "/errors/platform_position_m", "/forces/f1"]:
+    for entity in ["/world/robot/cabin", "/world/robot/receiver", "/world/robot/legs", "/errors/platform_position_m", "/forces/f1"]:
         assert columns_of(df, entity), entity
     col = [c for c in columns_of(df, "/errors/platform_position_m") if "scalars" in c][0]
     got = np.concatenate([np.atleast_1d(v) for v in df[col].dropna()])
@@ -74,6 +74,11 @@ def test_suspension_recording(tmp_path) -> None:
     last = df.sort_values("time")[cables].dropna().iloc[-1]
     strips = np.array([[np.asarray(pt, dtype=float) for pt in strip] for strip in last])
     assert strips.shape == (12, 24, 3)
+    legs = [c for c in columns_of(df, "/world/robot/legs") if "LineStrips3D:strips" in c][0]
+    last_legs = df.sort_values("time")[legs].dropna().iloc[-1]
+    ends = np.array([[np.asarray(pt, dtype=float) for pt in strip] for strip in last_legs])
+    drawn = np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1)
+    np.testing.assert_allclose(drawn, [r.timeseries[f"l{i + 1}_m"][-1] for i in range(6)], atol=1e-5)
     np.testing.assert_allclose(strips[:, -1], view["anchors"] - view["origin"], rtol=1e-6, atol=1e-3)
     np.testing.assert_allclose(strips, view["cables"][-1] - view["origin"], rtol=1e-6, atol=1e-3)
 
@@ -111,6 +116,6 @@ def test_python_m_stewart_viz_reads_the_binary_files(binary, tmp_path) -> None:
     p = subprocess.run([sys.executable, "-m", "stewart.viz", str(s_out)], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     df = read_back(s_out / "run.rrd")
-    assert columns_of(df, "/world/cables") and columns_of(df, "/world/receiver")
+    assert columns_of(df, "/world/cables") and columns_of(df, "/world/robot/receiver")
     p = subprocess.run([sys.executable, "-m", "stewart.viz", str(tmp_path / "nothing")], capture_output=True, text=True)
     assert p.returncode == 2 and p.stderr.startswith("error: ")

@@ -161,13 +161,13 @@ def log_suspension(result: SuspensionResult, recording: Any = None) -> None:
         rr.set_time("time", duration=float(time), recording=rec)
         a, b = ring1[k], ring2[k]
         e = np.array([ts[f"platform_e{c}_m"][k] for c in "xyz"])
-        rr.log("world/cabin", rr.LineStrips3D([np.vstack([a, a[:1]])], colors=[RED], radii=0.02), recording=rec)
+        rr.log("world/robot/cabin", rr.LineStrips3D([np.vstack([a, a[:1]])], colors=[RED], radii=0.02), recording=rec)
         rr.log(
-            "world/receiver",
+            "world/robot/receiver",
             rr.LineStrips3D([np.vstack([b, b[:1]])], colors=[BLUE], radii=0.02),
             recording=rec,
         )
-        rr.log("world/legs", rr.LineStrips3D(np.stack([a, b], 1), colors=[GREEN], radii=0.03), recording=rec)
+        rr.log("world/robot/legs", rr.LineStrips3D(np.stack([a, b], 1), colors=[GREEN], radii=0.03), recording=rec)
         rr.log(
             "world/cables",
             rr.LineStrips3D(list(cables[k]), colors=cable_colors, radii=0.15),
@@ -191,9 +191,19 @@ def blueprint(climb: bool) -> Any:
     """The layout of a run's recording: the 3D view beside the leg lengths and the errors."""
     import rerun.blueprint as rrb
 
+    # A suspension run spans the towers, hundreds of metres: the robot gets a view of its
+    # own beside the whole scene with its cables.
+    views = (
+        rrb.Spatial3DView(origin="/world", name="robot")
+        if climb
+        else rrb.Vertical(
+            rrb.Spatial3DView(origin="/world/robot", name="cabin, legs and receivers"),
+            rrb.Spatial3DView(origin="/world", name="cabin and cables"),
+        )
+    )
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial3DView(origin="/world", name="robot"),
+            views,
             rrb.Vertical(
                 rrb.TimeSeriesView(origin="/legs", name="leg lengths, m"),
                 rrb.TimeSeriesView(origin="/errors", name="errors"),
