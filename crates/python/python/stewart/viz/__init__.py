@@ -150,7 +150,7 @@ def log_suspension(result: SuspensionResult, recording: Any = None) -> None:
     cable_colors = [ORANGE if k == "suspension" else GREY for k in kinds]
     rr.log(
         "world/anchors",
-        rr.Points3D(anchors, colors=cable_colors, radii=1.5),
+        rr.Points3D(anchors, colors=cable_colors, radii=rr.Radius.ui_points(6.0)),
         static=True,
         recording=rec,
     )
@@ -170,7 +170,7 @@ def log_suspension(result: SuspensionResult, recording: Any = None) -> None:
         rr.log("world/robot/legs", rr.LineStrips3D(np.stack([a, b], 1), colors=[GREEN], radii=0.03), recording=rec)
         rr.log(
             "world/cables",
-            rr.LineStrips3D(list(cables[k]), colors=cable_colors, radii=0.15),
+            rr.LineStrips3D(list(cables[k]), colors=cable_colors, radii=rr.Radius.ui_points(2.0)),
             recording=rec,
         )
         rr.log("errors/platform_position_m", rr.Scalars(float(np.linalg.norm(e))), recording=rec)
