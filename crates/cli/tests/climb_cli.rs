@@ -527,3 +527,212 @@ fn the_correction_is_replayed_from_poses_csv() {
     }
     assert!(checked > 50, "{checked} steps replayed");
 }
+
+/// A short pipe climbed, turned by 20° at the top and descended: every phase occurs.
+const TURN_AND_DESCEND: &str = r#"
+name = "pipe-turn-descend"
+seed = 3
+[structure]
+kind = "straight"
+length = 1.6
+radius = 0.2
+[sensors]
+noise_sigma = 0.002
+[climb]
+turn_deg = 20.0
+descend = true
+"#;
+
+/// Runs `stewart climb` with `args` into a new directory.
+fn climb_into(args: &[&str]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    stewart()
+        .arg("climb")
+        .args(args)
+        .arg("--out")
+        .arg(dir.path())
+        .assert()
+        .success();
+    dir
+}
+
+/// `stewart climb replay DIR --json`: exit code and the JSON report.
+fn replay_json(dir: &std::path::Path) -> (Option<i32>, serde_json::Value, String) {
+    let out = stewart()
+        .args(["climb", "replay", "--json"])
+        .arg(dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(!err.contains("panicked"), "{err}");
+    (out.status.code(), common::json(&out.stdout), err)
+}
+
+/// The data rows of a CSV file and the index of each header name.
+fn csv_rows(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+fn column(header: &[String], name: &str) -> usize {
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+}
+
+#[test]
+fn replay_of_a_run_agrees_bit_for_bit() {
+    // The palm with its range noise (fallbacks included) and the turning, descending pipe:
+    // the correction and prediction re-run from poses.csv give the logged values exactly.
+    let scenario = toml_file(TURN_AND_DESCEND);
+    for args in [
+        vec!["--scenario", "palm"],
+        vec!["--scenario", scenario.path().to_str().unwrap()],
+    ] {
+        let dir = climb_into(&args);
+        let (code, v, err) = replay_json(dir.path());
+        assert_eq!(code, Some(0), "{args:?}: {err}\n{v}");
+        assert_eq!(v["agree"], true);
+        let (_, rows) = csv_rows(&dir.path().join("poses.csv"));
+        assert_eq!(v["steps"].as_u64().unwrap() as usize, rows.len());
+        assert!(rows.len() > 20, "{}", rows.len());
+        for (field, d) in v["max_abs_difference"].as_object().unwrap() {
+            let d = d.as_f64().unwrap();
+            if field.starts_with('c') || field == "delta_m" {
+                assert!(d <= 5.1e-6, "{field}: {d}");
+            } else {
+                assert_eq!(d, 0.0, "{args:?} {field}");
+            }
+        }
+    }
+}
+
+#[test]
+fn replay_names_the_first_corrupted_step() {
+    let dir = climb_into(&["--scenario", "pipe"]);
+    let path = dir.path().join("poses.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (header, rows) = csv_rows(&path);
+    let (dy, d2) = (column(&header, "dy_m"), column(&header, "d2"));
+    // A deviation off by a micrometre at the 8th step (line 9), then a range off by a
+    // millimetre at the 5th (line 6): each time the replay names that step and field.
+    for (row, col, field) in [(7usize, dy, "dy_m"), (4, d2, "dx_m")] {
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let mut cells = rows[row].clone();
+        let v: f64 = cells[col].parse().unwrap();
+        cells[col] = format!("{}", v + if col == dy { 1e-6 } else { 1e-3 });
+        lines[row + 1] = cells.join(",");
+        std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+        let (code, v, err) = replay_json(dir.path());
+        assert_eq!(code, Some(1), "{err}");
+        assert_eq!(v["agree"], false);
+        let first = &v["first_difference"];
+        assert_eq!(first["line"], row + 2, "{first}");
+        assert_eq!(first["field"], field, "{first}");
+        assert!(
+            err.starts_with("error: ") && err.contains(&format!("line {}", row + 2)),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn replay_refuses_bad_input() {
+    let missing = tempfile::tempdir().unwrap();
+    one_line_error(
+        stewart().args(["climb", "replay"]).arg(missing.path()),
+        2,
+        "summary.json",
+    );
+    let dir = climb_into(&["--scenario", "pipe"]);
+    let path = dir.path().join("poses.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (header, _) = csv_rows(&path);
+    let e3 = column(&header, "e3");
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mut cells: Vec<String> = lines[3].split(',').map(String::from).collect();
+    cells[e3] = "0.7x".into();
+    lines[3] = cells.join(",");
+    std::fs::write(&path, lines.join("\n")).unwrap();
+    let err = one_line_error(
+        stewart().args(["climb", "replay"]).arg(dir.path()),
+        2,
+        "line 4, column e3",
+    );
+    assert!(err.contains("0.7x"), "{err}");
+    // A file without the replay's columns, and a bad phase.
+    let old: Vec<String> = text
+        .lines()
+        .map(|l| {
+            l.split(',')
+                .take(column(&header, "radius_m") + 1)
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect();
+    std::fs::write(&path, old.join("\n")).unwrap();
+    one_line_error(
+        stewart().args(["climb", "replay"]).arg(dir.path()),
+        2,
+        "no column phase",
+    );
+    std::fs::write(&path, text.replacen(",climb,", ",climbing,", 1)).unwrap();
+    one_line_error(
+        stewart().args(["climb", "replay"]).arg(dir.path()),
+        2,
+        "column phase",
+    );
+}
+
+#[test]
+fn phases_and_the_estimate_error_are_logged() {
+    let scenario = toml_file(TURN_AND_DESCEND);
+    let dir = climb_into(&["--scenario", scenario.path().to_str().unwrap()]);
+    let (h, rows) = csv_rows(&dir.path().join("poses.csv"));
+    let phase = column(&h, "phase");
+    let seen: Vec<&str> = rows.iter().map(|r| r[phase].as_str()).collect();
+    // The phases in the controller's order: climb, then turn, then descend.
+    let mut order: Vec<&str> = seen.clone();
+    order.dedup();
+    assert_eq!(order, ["climb", "turn", "descend"], "{order:?}");
+    // The estimate's error against the truth, recomputed from the file's own poses.
+    let (moving, err) = (column(&h, "moving_ring"), column(&h, "estimate_error_m"));
+    for r in &rows {
+        let ring = if r[moving] == "1" { "ring1" } else { "ring2" };
+        let d: f64 = ["x", "y", "z"]
+            .iter()
+            .map(|c| {
+                let a: f64 = r[column(&h, &format!("{ring}_{c}"))].parse().unwrap();
+                let b: f64 = r[column(&h, &format!("estimate_{c}"))].parse().unwrap();
+                (a - b) * (a - b)
+            })
+            .sum::<f64>()
+            .sqrt();
+        let logged: f64 = r[err].parse().unwrap();
+        assert!((d - logged).abs() < 2e-7, "{d} vs {logged}");
+    }
+    // commands.csv: every command vector carries a phase, all three occur, in order.
+    let (h, cmds) = csv_rows(&dir.path().join("commands.csv"));
+    let p = column(&h, "phase");
+    let mut order: Vec<&str> = cmds.iter().map(|r| r[p].as_str()).collect();
+    order.dedup();
+    assert_eq!(order, ["climb", "turn", "descend"]);
+    // The figures of the seed's Fig. 4 and Fig. 6, and the phases named on the time plots.
+    for (file, needle) in [
+        ("sensing.svg", "fitted circle"),
+        ("prediction.svg", "predicted"),
+        ("legs.svg", "phase: turn"),
+        ("forces.svg", "phase: descend"),
+        ("centering.svg", "phase: turn"),
+        ("path.svg", "phase: descend"),
+    ] {
+        let svg = std::fs::read_to_string(dir.path().join(file)).unwrap();
+        assert!(svg.contains(needle), "{file}: {needle}");
+    }
+}

@@ -84,7 +84,30 @@ pub enum Phase {
 }
 
 impl Phase {
-    fn direction(self) -> f64 {
+    /// The phase's name in the files and on the wire: `climb`, `turn` or `descend`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Phase::Up => "climb",
+            Phase::Turn => "turn",
+            Phase::Down => "descend",
+        }
+    }
+
+    /// The phase of a name of [`Phase::as_str`].
+    ///
+    /// ```
+    /// use stewart_climb::controller::Phase;
+    /// assert_eq!(Phase::parse("descend"), Some(Phase::Down));
+    /// assert_eq!(Phase::parse(Phase::Turn.as_str()), Some(Phase::Turn));
+    /// ```
+    pub fn parse(s: &str) -> Option<Phase> {
+        [Phase::Up, Phase::Turn, Phase::Down]
+            .into_iter()
+            .find(|p| p.as_str() == s)
+    }
+
+    /// The sign of the step along the structure: +1 climbing, −1 descending, 0 turning.
+    pub fn direction(self) -> f64 {
         match self {
             Phase::Up => 1.0,
             Phase::Turn => 0.0,
@@ -455,6 +478,7 @@ impl Run<'_, '_> {
                 ))?;
             }
             let encoders = f.encoders.expect("checked by sample");
+            let mut plan_encoders = encoders;
             let mut estimate = self.estimate(planner, &encoders, &mut fk_in_a_row)?;
             if fk_in_a_row >= FK_FAILURES_IN_A_ROW {
                 return Ok(StopReason::FkFailure);
@@ -514,6 +538,7 @@ impl Run<'_, '_> {
                 self.max_condition = self.max_condition.max(step.condition);
                 let f = self.sample(None, true)?;
                 let encoders = f.encoders.expect("checked by sample");
+                let planned_from = std::mem::replace(&mut plan_encoders, encoders);
                 estimate = self.estimate(planner, &encoders, &mut fk_in_a_row)?;
                 self.link.send(&ToRobot::Report(StepReport {
                     semicycle,
@@ -529,7 +554,11 @@ impl Run<'_, '_> {
                         clamped_d: clamped_echoes.map(|e| e.range()),
                         deviation: [step.correction.deviation.x, step.correction.deviation.y],
                         radius: step.correction.radius,
+                        encoders: Some(planned_from),
+                        predicted: Some(WirePose::from(&step.predicted)),
+                        turn_rad: Some(turn),
                     }),
+                    phase: Some(phase.as_str().into()),
                 }))?;
                 if collided {
                     self.log(format!(

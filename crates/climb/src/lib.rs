@@ -5,7 +5,7 @@
 //! * [`structure`]: the truth, tubes around smooth centrelines (pipes, elbows, helices,
 //!   palms, polylines) with surface queries;
 //! * [`sensor`]: the ultrasonic rangers; [`correction`]: seed eq. (5);
-//!   [`prediction`]: seed eqs. (6)–(8);
+//!   [`prediction`]: seed eqs. (6)–(8); [`replay`]: both re-run from a climb's log;
 //! * [`planner`]: the kinematics control algorithm (steps 1–6) on the robot's side;
 //!   [`trajectory`]: the actuator path planner;
 //! * [`climb`]: the simulator that holds the truth, runs the planner and scores the climb;
@@ -33,6 +33,7 @@ pub mod interlock;
 pub mod planner;
 pub mod prediction;
 pub mod protocol;
+pub mod replay;
 pub mod report;
 pub mod rings;
 pub mod robot;

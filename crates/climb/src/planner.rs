@@ -27,6 +27,9 @@ pub struct PlannedStep {
     pub lengths: [f64; 6],
     /// The planned kinematic pose (ring 2 in ring 1).
     pub kinematic: Isometry3<f64>,
+    /// The predicted pose of the moving ring in the clamped ring's frame (seed eqs. 6–8,
+    /// the turn included): `kinematic` seen from the clamped ring.
+    pub predicted: Isometry3<f64>,
     /// The step Δ used, m.
     pub delta: f64,
     /// The correction it is based on.
@@ -214,6 +217,7 @@ impl<'a> Planner<'a> {
         Plan::Step(PlannedStep {
             lengths,
             kinematic,
+            predicted: next,
             delta,
             correction,
             condition,

@@ -320,6 +320,10 @@ pub struct StepReport {
     /// What the step's correction saw (left out by a controller that does not say).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensing: Option<SensingReport>,
+    /// The controller's phase when it planned the step: `climb`, `turn` or `descend`
+    /// (left out by a controller that does not say).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase: Option<String>,
 }
 
 /// What the correction of one step saw (seed eq. 5): the rangers' readings and the
@@ -335,6 +339,16 @@ pub struct SensingReport {
     pub deviation: [f64; 2],
     /// Radius of the structure seen, m (`null`: none known yet).
     pub radius: Option<f64>,
+    /// The encoder lengths the step was planned from (the forward kinematics' input), m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub encoders: Option<[f64; 6]>,
+    /// The predicted pose (seed eqs. 6–8, the turn included) of the moving ring in the
+    /// clamped ring's frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub predicted: Option<WirePose>,
+    /// The turn about the moving ring's axis added to the prediction, rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turn_rad: Option<f64>,
 }
 
 /// Telemetry: a log line.

@@ -358,6 +358,15 @@ pub struct PoseRow {
     pub deviation: [f64; 2],
     /// The structure's radius the correction saw, m.
     pub radius: Option<f64>,
+    /// The controller's phase when it planned the step (`None`: not reported).
+    pub phase: Option<crate::controller::Phase>,
+    /// The encoder lengths the step was planned from, m (`None`: not reported).
+    pub encoders: Option<[f64; 6]>,
+    /// The predicted pose of the moving ring in the clamped ring's frame (seed eqs. 6–8,
+    /// the turn included; `None`: not reported).
+    pub predicted: Option<Isometry3<f64>>,
+    /// The turn added to the prediction, rad (`None`: not reported).
+    pub turn: Option<f64>,
 }
 
 /// Something the log should say.

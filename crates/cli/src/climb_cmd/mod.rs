@@ -3,10 +3,12 @@
 //! `stewart climb [--scenario S] [--structure T.toml] [--seed N] [--fk newton|constraints]
 //! [--predictor axis|paper] [--out DIR] [--json]` climbs one structure (the built-in `palm`
 //! by default); `stewart climb sweep [...]` climbs many random palms in parallel;
-//! `stewart climb envelope [...]` finds the diameters, bend radii and leans the robot climbs.
+//! `stewart climb envelope [...]` finds the diameters, bend radii and leans the robot climbs;
+//! `stewart climb replay DIR` re-runs a run's correction and prediction from its files.
 
 mod envelope;
 mod plots;
+mod replay;
 mod robot;
 mod scenario;
 mod serve;
@@ -43,6 +45,9 @@ enum Action {
     /// A simulated robot speaking docs/protocol.md to a controller; writes the same files as
     /// `stewart climb --out DIR`.
     Robot(Box<robot::RobotArgs>),
+    /// Re-run the correction (seed eq. 5) and the prediction (eqs. 6–8) of a
+    /// `stewart climb --out DIR` run from its logged readings and compare with its poses.csv.
+    Replay(replay::ReplayArgs),
 }
 
 /// Options of a single climb.
@@ -73,7 +78,7 @@ pub struct RunArgs {
 }
 
 /// Files a climb writes (removed first so a failed run leaves nothing complete-looking).
-const FILES: [&str; 9] = [
+const FILES: [&str; 11] = [
     "summary.json",
     "commands.csv",
     "poses.csv",
@@ -83,6 +88,8 @@ const FILES: [&str; 9] = [
     "legs.svg",
     "centering.svg",
     "forces.svg",
+    "sensing.svg",
+    "prediction.svg",
 ];
 
 /// Runs `stewart climb`.
@@ -92,6 +99,7 @@ pub fn run(args: &ClimbArgs) -> CliResult {
         Some(Action::Envelope(e)) => envelope::run(e),
         Some(Action::Serve(s)) => serve::run(s),
         Some(Action::Robot(r)) => robot::run(r),
+        Some(Action::Replay(r)) => replay::run(r),
         None => single(&args.run),
     }
 }
@@ -167,6 +175,9 @@ fn finish(
             "fk".into(),
             format!("{:?}", loaded.config.fk).to_lowercase().into(),
         );
+        if let Some(p) = &a.structure {
+            m.insert("structure".into(), p.display().to_string().into());
+        }
         m.insert(
             "predictor".into(),
             format!("{:?}", loaded.config.predictor)
@@ -177,7 +188,7 @@ fn finish(
     if let Some(d) = &a.out {
         output::write_atomic(
             &d.join("commands.csv"),
-            tables::commands_csv(&run.commands).as_bytes(),
+            tables::commands_csv(&run.commands, &run.poses).as_bytes(),
         )?;
         output::write_atomic(
             &d.join("poses.csv"),
@@ -192,6 +203,8 @@ fn finish(
         plots::legs(&d.join("legs.svg"), &loaded.robot, run)?;
         plots::centering(&d.join("centering.svg"), run)?;
         plots::forces(&d.join("forces.svg"), run)?;
+        plots::sensing(&d.join("sensing.svg"), &loaded.robot, run)?;
+        plots::prediction(&d.join("prediction.svg"), structure, run)?;
         output::write_json(&d.join("summary.json"), &summary)?;
     }
     if a.json {

@@ -1,6 +1,8 @@
 //! SVG plots of a climb: the structure and the rings' paths in three projections, the leg
 //! lengths over time, the centring error and the clearance along the structure, the leg and
-//! clamp forces.
+//! clamp forces; the correction's sensed points and fitted circles (seed Fig. 4) and the
+//! predicted frames (seed Fig. 6). The controller's phases (climb, turn, descend) are shaded
+//! along the time and step axes and marked on the other plots.
 
 use crate::error::CliResult;
 use crate::plot::{
@@ -10,6 +12,8 @@ use crate::plot::{
 use plotters::prelude::*;
 use std::ops::Range;
 use std::path::Path;
+use stewart_climb::controller::Phase;
+use stewart_climb::correction::{sensed_point, CorrectionMethod};
 use stewart_climb::rings::Ring;
 use stewart_climb::structure::Structure;
 use stewart_climb::{ClimbRun, PoseRow, Robot};
@@ -143,6 +147,10 @@ pub fn path(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
                 .map_err(plot_error)?
                 .label("ring 2")
                 .legend(|(x, y)| Circle::new((x + 10, y), 3, RING2.filled()));
+            phase_marks(&mut chart, run, |p| {
+                let v = super::tables::moving_truth(p).translation.vector;
+                (v[i], v[j])
+            })?;
             draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
         Ok(())
@@ -193,6 +201,7 @@ fn leg_panel(
         y_desc: "leg length (m)",
     };
     let mut chart = linear_chart(area, &LEG_PANEL, title, axes)?;
+    phase_bands(&mut chart, &time_spans(run), lo..hi)?;
     for (i, color) in LEGS.iter().enumerate() {
         labelled_line(
             &mut chart,
@@ -274,6 +283,7 @@ pub fn centering(file: &Path, run: &ClimbRun) -> CliResult<()> {
         let title = "Centring error of the moving ring after each step";
         let mut chart = linear_chart(&top, &STEP_PANEL, title, axes)?;
         ring_dots(&mut chart, run, |p| (at(p), p.centering_error * 1e3))?;
+        phase_marks(&mut chart, run, |p| (at(p), p.centering_error * 1e3))?;
         draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         let (c_lo, c_hi) = range(run.poses.iter().map(|p| p.clearance * 1e3).chain([0.0]));
         let axes = Axes {
@@ -285,6 +295,7 @@ pub fn centering(file: &Path, run: &ClimbRun) -> CliResult<()> {
         let title = "Smallest clearance between the moving ring's inner face and the bark envelope";
         let mut chart = linear_chart(&bottom, &STEP_PANEL, title, axes)?;
         ring_dots(&mut chart, run, |p| (at(p), p.clearance * 1e3))?;
+        phase_marks(&mut chart, run, |p| (at(p), p.clearance * 1e3))?;
         dashed_level(&mut chart, s_lo..s_hi, 0.0, "contact")?;
         draw_legend(&mut chart, SeriesLabelPosition::LowerRight)
     })
@@ -319,6 +330,7 @@ pub fn forces(file: &Path, run: &ClimbRun) -> CliResult<()> {
         let title =
             "Leg forces holding the moving ring after each step; crosses: both rings clamped";
         let mut chart = linear_chart(&top, &LEG_PANEL, title, axes)?;
+        phase_bands(&mut chart, &time_spans(run), lo..hi)?;
         let every = (holding.len() / 4000).max(1);
         for (i, color) in LEGS.iter().enumerate() {
             labelled_line(
@@ -354,6 +366,7 @@ pub fn forces(file: &Path, run: &ClimbRun) -> CliResult<()> {
             z.clamp_friction, z.peak_clamp_normal_force_n
         );
         let mut chart = linear_chart(&bottom, &STEP_PANEL, &title, axes)?;
+        phase_bands(&mut chart, &time_spans(run), lo..hi)?;
         labelled_line(
             &mut chart,
             holding
@@ -365,5 +378,497 @@ pub fn forces(file: &Path, run: &ClimbRun) -> CliResult<()> {
         )?;
         dashed_level(&mut chart, 0.0..t_end, level, "weight / friction")?;
         draw_legend(&mut chart, SeriesLabelPosition::LowerRight)
+    })
+}
+
+/// The phase bands' colours: climb, turn, descend.
+fn phase_color(p: Phase) -> RGBColor {
+    match p {
+        Phase::Up => RGBColor(44, 160, 44),
+        Phase::Turn => RGBColor(255, 127, 14),
+        Phase::Down => RGBColor(148, 103, 189),
+    }
+}
+
+/// The controller's phases as spans `(from, to, phase)` of `key` (time or step number):
+/// each span runs from the end of the previous phase's last step to the end of its own
+/// last step (the first from `start`).
+fn phase_spans(
+    run: &ClimbRun,
+    start: f64,
+    key: impl Fn(usize, &PoseRow) -> f64,
+) -> Vec<(f64, f64, Phase)> {
+    let mut spans: Vec<(f64, f64, Phase)> = Vec::new();
+    for (i, p) in run.poses.iter().enumerate() {
+        let Some(phase) = p.phase else { continue };
+        let at = key(i, p);
+        match spans.last_mut() {
+            Some(last) if last.2 == phase => last.1 = at,
+            Some(last) => {
+                let from = last.1;
+                spans.push((from, at, phase));
+            }
+            None => spans.push((start, at, phase)),
+        }
+    }
+    spans
+}
+
+/// Shades the phase spans across the chart's height, names each span at its top when
+/// it is wide enough, and puts one legend entry per phase present.
+fn phase_bands(
+    chart: &mut LinearChart<'_, '_>,
+    spans: &[(f64, f64, Phase)],
+    y: Range<f64>,
+) -> CliResult {
+    let x = chart.x_range();
+    let width = (x.end - x.start).max(1e-12);
+    let mut named = [false; 3];
+    for &(a, b, phase) in spans {
+        let (a, b) = (a.max(x.start), b.min(x.end));
+        if b <= a {
+            continue;
+        }
+        let color = phase_color(phase);
+        let k = match phase {
+            Phase::Up => 0,
+            Phase::Turn => 1,
+            Phase::Down => 2,
+        };
+        let band = chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(a, y.start), (b, y.end)],
+                color.mix(0.12).filled(),
+            )))
+            .map_err(plot_error)?;
+        if !named[k] {
+            named[k] = true;
+            band.label(format!("phase: {}", phase.as_str()))
+                .legend(move |(px, py)| {
+                    Rectangle::new([(px, py - 5), (px + 20, py + 5)], color.mix(0.35).filled())
+                });
+        }
+        if (b - a) / width > 0.06 {
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    phase.as_str().to_string(),
+                    (a + 0.01 * width, y.end - 0.01 * (y.end - y.start)),
+                    (FONT, 13).into_font().color(&color.mix(0.9)),
+                )))
+                .map_err(plot_error)?;
+        }
+    }
+    Ok(())
+}
+
+/// The phase spans of a run along time, s.
+fn time_spans(run: &ClimbRun) -> Vec<(f64, f64, Phase)> {
+    phase_spans(run, 0.0, |_, p| p.time)
+}
+
+/// The phase spans of a run along the step number (1-based).
+fn step_spans(run: &ClimbRun) -> Vec<(f64, f64, Phase)> {
+    phase_spans(run, 0.5, |i, _| i as f64 + 1.5)
+}
+
+/// Marks the steps of the turning and descending phases on a chart whose points are at
+/// `point(pose)`: triangles for a turn, crosses for a descent, with legend entries.
+fn phase_marks(
+    chart: &mut LinearChart<'_, '_>,
+    run: &ClimbRun,
+    point: impl Fn(&PoseRow) -> (f64, f64),
+) -> CliResult {
+    for phase in [Phase::Turn, Phase::Down] {
+        let color = phase_color(phase);
+        let pts: Vec<(f64, f64)> = run
+            .poses
+            .iter()
+            .filter(|p| p.phase == Some(phase))
+            .map(&point)
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let label = format!("phase: {}", phase.as_str());
+        if phase == Phase::Turn {
+            chart
+                .draw_series(
+                    pts.iter()
+                        .map(|&q| TriangleMarker::new(q, 5, color.stroke_width(1))),
+                )
+                .map_err(plot_error)?
+                .label(label)
+                .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 5, color.stroke_width(1)));
+        } else {
+            chart
+                .draw_series(pts.iter().map(|&q| Cross::new(q, 4, color.stroke_width(1))))
+                .map_err(plot_error)?
+                .label(label)
+                .legend(move |(x, y)| Cross::new((x + 10, y), 4, color.stroke_width(1)));
+        }
+    }
+    Ok(())
+}
+
+/// The steps shown in `sensing.svg`: up to six three-point corrections spread over the run
+/// (the first, the last and evenly between), the one with the largest deviation among them.
+fn sensing_steps(run: &ClimbRun) -> Vec<usize> {
+    let three: Vec<usize> = run
+        .poses
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.correction == CorrectionMethod::ThreePoints)
+        .map(|(i, _)| i)
+        .collect();
+    let pool = if three.is_empty() {
+        (0..run.poses.len()).collect()
+    } else {
+        three
+    };
+    if pool.is_empty() {
+        return Vec::new();
+    }
+    let n = pool.len().min(6);
+    let mut pick: Vec<usize> = (0..n)
+        .map(|k| pool[(k * (pool.len() - 1)) / (n - 1).max(1)])
+        .collect();
+    let largest = pool
+        .iter()
+        .copied()
+        .max_by(|&a, &b| {
+            let d = |i: usize| run.poses[i].deviation[0].hypot(run.poses[i].deviation[1]);
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap_or(pool[0]);
+    if !pick.contains(&largest) && n > 2 {
+        pick[n / 2] = largest;
+    }
+    pick.sort_unstable();
+    pick.dedup();
+    pick
+}
+
+/// `sensing.svg`, in the spirit of the seed's Fig. 4: for several steps, the moving ring's
+/// plane seen along its axis, to scale: the ring's opening, the three rangers and their
+/// beams, the three sensed points, the circle fitted through them (seed eq. 5), the ring's
+/// centre and the deviation `(Δx, Δy)` to the fitted centre (drawn ten times longer).
+pub fn sensing(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
+    let picks = sensing_steps(run);
+    let r = &robot.rangers;
+    let half = 1e3 * r.mount_radius.max(robot.ring.inner_radius) * 1.12;
+    write_svg(file, (1500, 1060), |root| {
+        let (title, body) = root.split_vertically(44);
+        title
+            .titled(
+                "Correction function (seed eq. 5): sensed points and fitted circle in the moving ring's plane",
+                (FONT, 22),
+            )
+            .map_err(plot_error)?;
+        let panels = body.split_evenly((2, 3));
+        for (panel, &i) in panels.iter().zip(&picks) {
+            let p = &run.poses[i];
+            let mi = p.moving.index();
+            let pts: Vec<(f64, f64)> = (0..3)
+                .filter_map(|k| {
+                    p.ranges[3 * mi + k].map(|d| {
+                        let q = sensed_point(r, k, d);
+                        (q.x * 1e3, q.y * 1e3)
+                    })
+                })
+                .collect();
+            let (dx, dy) = (p.deviation[0] * 1e3, p.deviation[1] * 1e3);
+            let caption = format!(
+                "ring {}, semicycle {}, step {} ({}): Δ = ({:.2}, {:.2}) mm, R = {}",
+                p.moving.number(),
+                p.semicycle,
+                p.step,
+                p.phase.map_or("?", |x| x.as_str()),
+                dx,
+                dy,
+                p.radius
+                    .map_or("?".to_string(), |v| format!("{:.1} mm", v * 1e3))
+            );
+            let axes = Axes {
+                x: -half..half,
+                y: -half..half,
+                x_desc: "x in the ring plane (mm)",
+                y_desc: "y (mm)",
+            };
+            let frame = Frame {
+                caption: 14,
+                margin: 10,
+                x_labels: 36,
+                y_labels: 52,
+            };
+            let mut chart = linear_chart(panel, &frame, caption, axes)?;
+            let circle = |c: (f64, f64), rad: f64| {
+                (0..=180).map(move |k| {
+                    let a = std::f64::consts::TAU * k as f64 / 180.0;
+                    (c.0 + rad * a.cos(), c.1 + rad * a.sin())
+                })
+            };
+            chart
+                .draw_series(LineSeries::new(
+                    circle((0.0, 0.0), robot.ring.inner_radius * 1e3),
+                    BLACK.mix(0.35).stroke_width(1),
+                ))
+                .map_err(plot_error)?
+                .label("ring opening")
+                .legend(line_glyph(BLACK.mix(0.35)));
+            for k in 0..3 {
+                let a = r.azimuths_deg[k].to_radians();
+                let m = (
+                    1e3 * r.mount_radius * a.cos(),
+                    1e3 * r.mount_radius * a.sin(),
+                );
+                if let Some(q) = p.ranges[3 * mi + k].map(|d| {
+                    let s = sensed_point(r, k, d);
+                    (s.x * 1e3, s.y * 1e3)
+                }) {
+                    chart
+                        .draw_series(DashedLineSeries::new(
+                            [m, q],
+                            5,
+                            4,
+                            RING2.mix(0.6).stroke_width(1),
+                        ))
+                        .map_err(plot_error)?;
+                }
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(m.0 - 8.0, m.1 - 8.0), (m.0 + 8.0, m.1 + 8.0)],
+                        RING2.filled(),
+                    )))
+                    .map_err(plot_error)?;
+            }
+            if let Some(rad) = p.radius {
+                chart
+                    .draw_series(LineSeries::new(
+                        circle((dx, dy), rad * 1e3),
+                        TRUNK.stroke_width(2),
+                    ))
+                    .map_err(plot_error)?
+                    .label("fitted circle (eq. 5)")
+                    .legend(line_glyph(TRUNK.stroke_width(2)));
+            }
+            chart
+                .draw_series(pts.iter().map(|&q| Circle::new(q, 5, RING1.filled())))
+                .map_err(plot_error)?
+                .label("sensed points")
+                .legend(|(x, y)| Circle::new((x + 10, y), 5, RING1.filled()));
+            chart
+                .draw_series(std::iter::once(Cross::new(
+                    (0.0, 0.0),
+                    6,
+                    BLACK.stroke_width(2),
+                )))
+                .map_err(plot_error)?
+                .label("ring centre")
+                .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
+            chart
+                .draw_series(LineSeries::new(
+                    [(0.0, 0.0), (10.0 * dx, 10.0 * dy)],
+                    RGBColor(214, 39, 40).stroke_width(3),
+                ))
+                .map_err(plot_error)?
+                .label("deviation (Δx, Δy) ×10")
+                .legend(line_glyph(RGBColor(214, 39, 40).stroke_width(3)));
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(-1.0, -1.0), (1.0, 1.0)],
+                    RING2.filled(),
+                )))
+                .map_err(plot_error)?
+                .label("rangers and beams")
+                .legend(|(x, y)| Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], RING2.filled()));
+            draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+        }
+        if picks.is_empty() {
+            panels[0]
+                .titled("no step recorded", (FONT, 18))
+                .map_err(plot_error)?;
+        }
+        Ok(())
+    })
+}
+
+/// `prediction.svg`, in the spirit of the seed's Fig. 6: left, the structure's side view
+/// (x–z, to scale) with ring 2's predicted frames (seed eqs. 6–8: the centre and the
+/// approach axis `a`, placed on the true clamped ring) and its true frames after each step;
+/// right, against the step number with the phases shaded, the distance between the
+/// predicted and the reached centre and the estimate's error against the truth.
+pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
+    use super::tables::{estimate_error, moving_truth, predicted_world};
+    use stewart_kinematics::Vector3;
+    let n = ((s.length() / 0.05).ceil() as usize).clamp(2, 20_000);
+    let axis: Vec<[f64; 4]> = (0..=n)
+        .map(|k| {
+            let u = s.param_at(s.length() * k as f64 / n as f64);
+            let p = s.centerline().eval(u).p;
+            [p.x, p.y, p.z, s.radius_profile().at(u)]
+        })
+        .collect();
+    let ring2: Vec<&PoseRow> = run.poses.iter().filter(|p| p.moving == Ring::Two).collect();
+    let every = (ring2.len() / 150).max(1);
+    let len = 0.12;
+    let frames = |pose: &stewart_kinematics::Isometry3<f64>| {
+        let c = pose.translation.vector;
+        let a = pose.rotation * Vector3::z() * len;
+        let nx = pose.rotation * Vector3::x() * (0.5 * len);
+        (c, a, nx)
+    };
+    write_svg(file, (1500, 1000), |root| {
+        let (title, body) = root.split_vertically(40);
+        title
+            .titled(
+                "Prediction (seed eqs. 6-8): ring 2's predicted frames and the frames it reached",
+                (FONT, 22),
+            )
+            .map_err(plot_error)?;
+        let (left, right) = body.split_horizontally(620);
+        let xs = range(axis.iter().flat_map(|a| [a[0] - a[3], a[0] + a[3]]));
+        let zs = range(axis.iter().map(|a| a[2]));
+        let (xs, zs) = square(xs, zs, 1.6);
+        let axes = Axes {
+            x: xs.0..xs.1,
+            y: zs.0..zs.1,
+            x_desc: "x (m)",
+            y_desc: "z (m)",
+        };
+        let mut chart = linear_chart(&left, &VIEW, "side view (to scale)", axes)?;
+        for side in [-1.0, 1.0] {
+            chart
+                .draw_series(LineSeries::new(
+                    axis.iter().map(|a| (a[0] + side * a[3], a[2])),
+                    TRUNK.stroke_width(1),
+                ))
+                .map_err(plot_error)?;
+        }
+        chart
+            .draw_series(LineSeries::new(
+                axis.iter().map(|a| (a[0], a[2])),
+                TRUNK.mix(0.6).stroke_width(2),
+            ))
+            .map_err(plot_error)?
+            .label("structure axis and outline")
+            .legend(line_glyph(TRUNK.stroke_width(2)));
+        let reached: Vec<_> = ring2
+            .iter()
+            .step_by(every)
+            .map(|p| frames(moving_truth(p)))
+            .collect();
+        let predicted: Vec<_> = ring2
+            .iter()
+            .step_by(every)
+            .filter_map(|p| predicted_world(p).map(|q| frames(&q)))
+            .collect();
+        for (set, color, label) in [
+            (&reached, BLACK, "reached: a axis (long), n axis (short)"),
+            (&predicted, RING2, "predicted (eqs. 6-8): a and n axes"),
+        ] {
+            chart
+                .draw_series(set.iter().map(|(c, _, n)| {
+                    PathElement::new(
+                        vec![(c.x, c.z), (c.x + n.x, c.z + n.z)],
+                        color.mix(0.5).stroke_width(1),
+                    )
+                }))
+                .map_err(plot_error)?;
+            chart
+                .draw_series(set.iter().map(|(c, a, _)| {
+                    PathElement::new(
+                        vec![(c.x, c.z), (c.x + a.x, c.z + a.z)],
+                        color.stroke_width(2),
+                    )
+                }))
+                .map_err(plot_error)?
+                .label(label)
+                .legend(line_glyph(color.stroke_width(2)));
+        }
+        chart
+            .draw_series(
+                predicted
+                    .iter()
+                    .map(|(c, _, _)| Circle::new((c.x, c.z), 2, RING2.filled())),
+            )
+            .map_err(plot_error)?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+        let (top, bottom) = right.split_vertically(480);
+        let steps = run.poses.len().max(1) as f64;
+        let spans = step_spans(run);
+        let pred_err: Vec<(f64, f64, Ring)> = run
+            .poses
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| {
+                predicted_world(p).map(|q| {
+                    let d = (q.translation.vector - moving_truth(p).translation.vector).norm();
+                    (i as f64 + 1.0, d * 1e3, p.moving)
+                })
+            })
+            .collect();
+        let hi = pred_err.iter().map(|e| e.1).fold(0.1, f64::max) * 1.15;
+        let axes = Axes {
+            x: 0.5..steps + 0.5,
+            y: 0.0..hi,
+            x_desc: "step",
+            y_desc: "distance (mm)",
+        };
+        let mut chart = linear_chart(
+            &top,
+            &STEP_PANEL,
+            "Predicted centre to the centre reached after the step",
+            axes,
+        )?;
+        phase_bands(&mut chart, &spans, 0.0..hi)?;
+        for (ring, color, label) in [(Ring::One, RING1, "ring 1"), (Ring::Two, RING2, "ring 2")] {
+            chart
+                .draw_series(
+                    pred_err
+                        .iter()
+                        .filter(|e| e.2 == ring)
+                        .map(|e| Circle::new((e.0, e.1), 2, color.filled())),
+                )
+                .map_err(plot_error)?
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+        }
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        let est: Vec<(f64, f64, f64)> = run
+            .poses
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let (m, deg) = estimate_error(p);
+                (i as f64 + 1.0, m * 1e3, deg)
+            })
+            .collect();
+        let hi = est.iter().map(|e| e.1.max(e.2)).fold(0.01, f64::max) * 1.15;
+        let axes = Axes {
+            x: 0.5..steps + 0.5,
+            y: 0.0..hi,
+            x_desc: "step",
+            y_desc: "error (mm or degrees)",
+        };
+        let mut chart = linear_chart(
+            &bottom,
+            &STEP_PANEL,
+            "Estimate (encoders and forward kinematics) against the truth",
+            axes,
+        )?;
+        phase_bands(&mut chart, &spans, 0.0..hi)?;
+        labelled_line(
+            &mut chart,
+            est.iter().map(|e| (e.0, e.1)),
+            RING1,
+            "centre error (mm)",
+        )?;
+        labelled_line(
+            &mut chart,
+            est.iter().map(|e| (e.0, e.2)),
+            RGBColor(255, 127, 14),
+            "axis angle error (degrees)",
+        )?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
     })
 }

@@ -2,14 +2,19 @@
 
 use serde_json::Value;
 use std::fmt::Write;
+use stewart_climb::controller::Phase;
 use stewart_climb::correction::CorrectionMethod;
+use stewart_climb::rings::Ring;
 use stewart_climb::{ClimbRun, CommandRow, ForcePhase, ForceRow, PoseRow, Summary};
 use stewart_kinematics::Isometry3;
 
-/// `commands.csv`: time, clamp states (1 = clamped) and the six actuator commands.
-pub fn commands_csv(rows: &[CommandRow]) -> String {
-    let mut s = String::with_capacity(rows.len() * 90 + 64);
-    s.push_str("time_s,clamp1,clamp2,l1,l2,l3,l4,l5,l6\n");
+/// `commands.csv`: time, clamp states (1 = clamped), the six actuator commands and the
+/// controller's phase (that of
+/// the step the command belongs to or leads to, from the steps' reports).
+pub fn commands_csv(rows: &[CommandRow], poses: &[PoseRow]) -> String {
+    let mut s = String::with_capacity(rows.len() * 100 + 64);
+    s.push_str("time_s,clamp1,clamp2,l1,l2,l3,l4,l5,l6,phase\n");
+    let mut at = PhaseAt::new(poses);
     for r in rows {
         let _ = write!(
             s,
@@ -21,15 +26,75 @@ pub fn commands_csv(rows: &[CommandRow]) -> String {
         for l in &r.lengths {
             let _ = write!(s, ",{l:.7}");
         }
-        s.push('\n');
+        let _ = writeln!(s, ",{}", at.phase(r.time).map_or("", |p| p.as_str()));
     }
     s
+}
+
+/// The controller's phase at a time of a run whose steps are `poses`: that of the step the
+/// moment belongs to or leads to (the first step ending at or after it; after the last step,
+/// the last step's); `None` when no step reported its phase. One pass for increasing times.
+struct PhaseAt<'p> {
+    poses: &'p [PoseRow],
+    next: usize,
+}
+
+impl<'p> PhaseAt<'p> {
+    fn new(poses: &'p [PoseRow]) -> Self {
+        PhaseAt { poses, next: 0 }
+    }
+
+    fn phase(&mut self, t: f64) -> Option<Phase> {
+        if self.next > 0 && self.poses.get(self.next - 1).is_some_and(|p| p.time >= t) {
+            self.next = 0;
+        }
+        while self.next < self.poses.len() && self.poses[self.next].time < t {
+            self.next += 1;
+        }
+        self.poses
+            .get(self.next)
+            .or(self.poses.last())
+            .and_then(|p| p.phase)
+    }
+}
+
+/// The estimate's error against the truth: the distance between the estimated and the
+/// true centre of the moving ring (m) and the angle between their frames (degrees).
+pub fn estimate_error(r: &PoseRow) -> (f64, f64) {
+    let truth = moving_truth(r);
+    pose_error(&r.estimate, truth)
+}
+
+/// The predicted pose in the world: the prediction (in the clamped ring's frame) placed on
+/// the clamped ring's true pose; `None` when not reported.
+pub fn predicted_world(r: &PoseRow) -> Option<Isometry3<f64>> {
+    let clamped = match r.moving {
+        Ring::One => &r.ring2,
+        Ring::Two => &r.ring1,
+    };
+    r.predicted.map(|p| clamped * p)
+}
+
+/// The true world pose of the ring that moved in step `r`.
+pub fn moving_truth(r: &PoseRow) -> &Isometry3<f64> {
+    match r.moving {
+        Ring::One => &r.ring1,
+        Ring::Two => &r.ring2,
+    }
+}
+
+fn pose_error(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
+    (
+        (a.translation.vector - b.translation.vector).norm(),
+        a.rotation.angle_to(&b.rotation).to_degrees(),
+    )
 }
 
 /// `poses.csv`: per step, the true poses of both rings, the planner's estimate of the
 /// moving ring, positions along the structure, centring error and clearance, the commanded
 /// lengths, the rangers' readings (`d1..d3` ring 1, `d4..d6` ring 2; empty: no echo) and the
-/// correction's deviation and radius (seed eq. 5), shortest round-trip.
+/// correction's deviation and radius (seed eq. 5), shortest round-trip; then the columns
+/// of [`REPLAY_COLUMNS`].
 pub fn poses_csv(rows: &[PoseRow]) -> String {
     let mut s = String::with_capacity(rows.len() * 400 + 512);
     s.push_str("time_s,semicycle,step,moving_ring");
@@ -39,8 +104,12 @@ pub fn poses_csv(rows: &[PoseRow]) -> String {
         }
     }
     s.push_str(
-        ",ring1_s_m,ring2_s_m,centering_error_m,clearance_m,delta_m,correction,c1,c2,c3,c4,c5,c6,d1,d2,d3,d4,d5,d6,dx_m,dy_m,radius_m\n",
+        ",ring1_s_m,ring2_s_m,centering_error_m,clearance_m,delta_m,correction,c1,c2,c3,c4,c5,c6,d1,d2,d3,d4,d5,d6,dx_m,dy_m,radius_m",
     );
+    for c in REPLAY_COLUMNS {
+        let _ = write!(s, ",{c}");
+    }
+    s.push('\n');
     for r in rows {
         let _ = write!(
             s,
@@ -83,13 +152,79 @@ pub fn poses_csv(rows: &[PoseRow]) -> String {
         }
         match r.radius {
             Some(v) => {
-                let _ = writeln!(s, ",{v}");
+                let _ = write!(s, ",{v}");
             }
-            None => s.push_str(",\n"),
+            None => s.push(','),
         }
+        push_replay_columns(&mut s, r);
+        s.push('\n');
     }
     s
 }
+
+/// The columns appended for the replay and the prediction: phase, turn, the encoder
+/// lengths the step was planned from, the predicted pose in the clamped ring's frame (all
+/// shortest round-trip, empty when not reported), then the estimate's and the prediction's
+/// errors against the truth.
+fn push_replay_columns(s: &mut String, r: &PoseRow) {
+    let _ = write!(s, ",{}", r.phase.map_or("", |p| p.as_str()));
+    match r.turn {
+        Some(v) => {
+            let _ = write!(s, ",{v}");
+        }
+        None => s.push(','),
+    }
+    match r.encoders {
+        Some(e) => {
+            for v in e {
+                let _ = write!(s, ",{v}");
+            }
+        }
+        None => s.push_str(",,,,,,"),
+    }
+    match &r.predicted {
+        Some(p) => {
+            let t = p.translation.vector;
+            let q = p.rotation.quaternion();
+            for v in [t.x, t.y, t.z, q.w, q.i, q.j, q.k] {
+                let _ = write!(s, ",{v}");
+            }
+        }
+        None => s.push_str(",,,,,,,"),
+    }
+    let (e_m, e_deg) = estimate_error(r);
+    let _ = write!(s, ",{e_m:.9},{e_deg:.6}");
+    match predicted_world(r) {
+        Some(p) => {
+            let (p_m, p_deg) = pose_error(&p, moving_truth(r));
+            let _ = write!(s, ",{p_m:.9},{p_deg:.6}");
+        }
+        None => s.push_str(",,"),
+    }
+}
+
+/// The columns [`poses_csv`] appends after `radius_m`.
+pub const REPLAY_COLUMNS: [&str; 19] = [
+    "phase",
+    "turn_rad",
+    "e1",
+    "e2",
+    "e3",
+    "e4",
+    "e5",
+    "e6",
+    "pred_x",
+    "pred_y",
+    "pred_z",
+    "pred_qw",
+    "pred_qx",
+    "pred_qy",
+    "pred_qz",
+    "estimate_error_m",
+    "estimate_error_deg",
+    "prediction_error_m",
+    "prediction_error_deg",
+];
 
 fn push_pose(s: &mut String, p: &Isometry3<f64>) {
     let t = p.translation.vector;

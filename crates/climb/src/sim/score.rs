@@ -106,6 +106,15 @@ impl Sim<'_> {
                 }),
                 deviation: sensing.map_or([f64::NAN; 2], |x| x.deviation),
                 radius: sensing.and_then(|x| x.radius),
+                phase: report
+                    .phase
+                    .as_deref()
+                    .and_then(crate::controller::Phase::parse),
+                encoders: sensing.and_then(|x| x.encoders),
+                predicted: sensing
+                    .and_then(|x| x.predicted)
+                    .and_then(|p| p.to_isometry()),
+                turn: sensing.and_then(|x| x.turn_rad),
             });
         }
     }
