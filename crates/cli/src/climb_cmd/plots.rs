@@ -651,6 +651,13 @@ pub fn sensing(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
                     .label("fitted circle (eq. 5)")
                     .legend(line_glyph(TRUNK.stroke_width(2)));
             }
+            if p.radius.is_some() {
+                chart
+                    .draw_series(std::iter::once(Circle::new((dx, dy), 4, TRUNK.filled())))
+                    .map_err(plot_error)?
+                    .label("fitted centre (the structure's axis)")
+                    .legend(|(x, y)| Circle::new((x + 10, y), 4, TRUNK.filled()));
+            }
             chart
                 .draw_series(pts.iter().map(|&q| Circle::new(q, 5, RING1.filled())))
                 .map_err(plot_error)?
@@ -681,7 +688,7 @@ pub fn sensing(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
                 .map_err(plot_error)?
                 .label("rangers and beams")
                 .legend(|(x, y)| Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], RING2.filled()));
-            draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+            draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
         if picks.is_empty() {
             panels[0]
@@ -692,15 +699,17 @@ pub fn sensing(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
     })
 }
 
-/// `prediction.svg`, in the spirit of the seed's Fig. 6: left, the structure's side view
-/// (x–z, to scale) with ring 2's predicted frames (seed eqs. 6–8: the centre and the
-/// approach axis `a`, placed on the true clamped ring) and its true frames after each step;
-/// right, against the step number with the phases shaded, the distance between the
-/// predicted and the reached centre and the estimate's error against the truth.
+/// `prediction.svg`, in the spirit of the seed's Fig. 6: ring 2's predicted frames (seed
+/// eqs. 6–8: the centre, the approach axis `a` and the normal axis `n`, placed on the true
+/// clamped ring) and the frames it reached, on the structure's side view (x–z, to scale):
+/// the whole climb, and a window of about 1.2 m around its middle where each frame can be
+/// seen; right, against the step number with the phases shaded, the lateral correction
+/// `|(Δx, Δy)|` the prediction applied with the centring error left after the step, and the
+/// estimate's error against the truth.
 pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
     use super::tables::{estimate_error, moving_truth, predicted_world};
     use stewart_kinematics::Vector3;
-    let n = ((s.length() / 0.05).ceil() as usize).clamp(2, 20_000);
+    let n = ((s.length() / 0.02).ceil() as usize).clamp(2, 50_000);
     let axis: Vec<[f64; 4]> = (0..=n)
         .map(|k| {
             let u = s.param_at(s.length() * k as f64 / n as f64);
@@ -709,105 +718,141 @@ pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
         })
         .collect();
     let ring2: Vec<&PoseRow> = run.poses.iter().filter(|p| p.moving == Ring::Two).collect();
-    let every = (ring2.len() / 150).max(1);
-    let len = 0.12;
-    let frames = |pose: &stewart_kinematics::Isometry3<f64>| {
+    // Axis lengths: a shorter than a step's rise, n across the ring.
+    let frame = |pose: &stewart_kinematics::Isometry3<f64>| {
         let c = pose.translation.vector;
-        let a = pose.rotation * Vector3::z() * len;
-        let nx = pose.rotation * Vector3::x() * (0.5 * len);
-        (c, a, nx)
+        (
+            c,
+            pose.rotation * Vector3::z() * 0.035,
+            pose.rotation * Vector3::x() * 0.07,
+        )
     };
-    write_svg(file, (1500, 1000), |root| {
+    let reached: Vec<_> = ring2.iter().map(|p| frame(moving_truth(p))).collect();
+    let predicted: Vec<_> = ring2
+        .iter()
+        .filter_map(|p| predicted_world(p).map(|q| frame(&q)))
+        .collect();
+    let gap = ring2
+        .iter()
+        .filter_map(|p| {
+            predicted_world(p)
+                .map(|q| (q.translation.vector - moving_truth(p).translation.vector).norm())
+        })
+        .fold(0.0, f64::max);
+    // The window: 1.2 m of height around the middle of ring 2's steps.
+    let mid_z = ring2
+        .get(ring2.len() / 2)
+        .map_or(0.5 * s.length(), |p| moving_truth(p).translation.vector.z);
+    write_svg(file, (1600, 1000), |root| {
         let (title, body) = root.split_vertically(40);
         title
             .titled(
-                "Prediction (seed eqs. 6-8): ring 2's predicted frames and the frames it reached",
-                (FONT, 22),
+                &format!(
+                    "Prediction (seed eqs. 6-8): ring 2's predicted frames and the frames it reached (largest gap {:.1e} m)",
+                    gap
+                ),
+                (FONT, 20),
             )
             .map_err(plot_error)?;
-        let (left, right) = body.split_horizontally(620);
-        let xs = range(axis.iter().flat_map(|a| [a[0] - a[3], a[0] + a[3]]));
-        let zs = range(axis.iter().map(|a| a[2]));
-        let (xs, zs) = square(xs, zs, 1.6);
-        let axes = Axes {
-            x: xs.0..xs.1,
-            y: zs.0..zs.1,
-            x_desc: "x (m)",
-            y_desc: "z (m)",
-        };
-        let mut chart = linear_chart(&left, &VIEW, "side view (to scale)", axes)?;
-        for side in [-1.0, 1.0] {
+        let (whole, rest) = body.split_horizontally(330);
+        let (zoom, right) = rest.split_horizontally(520);
+        for (area, window, title) in [
+            (&whole, None, "side view, whole climb"),
+            (
+                &zoom,
+                Some((mid_z - 0.6, mid_z + 0.6)),
+                "side view, 1.2 m window (to scale)",
+            ),
+        ] {
+            let inside = |z: f64| window.is_none_or(|(lo, hi)| z >= lo && z <= hi);
+            let pts: Vec<&[f64; 4]> = axis.iter().filter(|a| inside(a[2])).collect();
+            let xs = range(pts.iter().flat_map(|a| [a[0] - a[3], a[0] + a[3]]));
+            let zs = match window {
+                Some(w) => w,
+                None => range(pts.iter().map(|a| a[2])),
+            };
+            let aspect = (area.dim_in_pixel().1 as f64 - 60.0) / (area.dim_in_pixel().0 as f64 - 80.0);
+            let (xs, zs) = square(xs, zs, aspect);
+            let axes = Axes {
+                x: xs.0..xs.1,
+                y: zs.0..zs.1,
+                x_desc: "x (m)",
+                y_desc: "z (m)",
+            };
+            let mut chart = linear_chart(area, &VIEW, title, axes)?;
+            let visible = |a: &&[f64; 4]| a[2] >= zs.0 && a[2] <= zs.1;
+            for side in [-1.0, 1.0] {
+                chart
+                    .draw_series(LineSeries::new(
+                        axis.iter().filter(visible).map(|a| (a[0] + side * a[3], a[2])),
+                        TRUNK.stroke_width(1),
+                    ))
+                    .map_err(plot_error)?;
+            }
             chart
                 .draw_series(LineSeries::new(
-                    axis.iter().map(|a| (a[0] + side * a[3], a[2])),
-                    TRUNK.stroke_width(1),
+                    axis.iter().filter(visible).map(|a| (a[0], a[2])),
+                    TRUNK.mix(0.6).stroke_width(2),
                 ))
-                .map_err(plot_error)?;
-        }
-        chart
-            .draw_series(LineSeries::new(
-                axis.iter().map(|a| (a[0], a[2])),
-                TRUNK.mix(0.6).stroke_width(2),
-            ))
-            .map_err(plot_error)?
-            .label("structure axis and outline")
-            .legend(line_glyph(TRUNK.stroke_width(2)));
-        let reached: Vec<_> = ring2
-            .iter()
-            .step_by(every)
-            .map(|p| frames(moving_truth(p)))
-            .collect();
-        let predicted: Vec<_> = ring2
-            .iter()
-            .step_by(every)
-            .filter_map(|p| predicted_world(p).map(|q| frames(&q)))
-            .collect();
-        for (set, color, label) in [
-            (&reached, BLACK, "reached: a axis (long), n axis (short)"),
-            (&predicted, RING2, "predicted (eqs. 6-8): a and n axes"),
-        ] {
-            chart
-                .draw_series(set.iter().map(|(c, _, n)| {
-                    PathElement::new(
-                        vec![(c.x, c.z), (c.x + n.x, c.z + n.z)],
-                        color.mix(0.5).stroke_width(1),
-                    )
-                }))
-                .map_err(plot_error)?;
-            chart
-                .draw_series(set.iter().map(|(c, a, _)| {
-                    PathElement::new(
-                        vec![(c.x, c.z), (c.x + a.x, c.z + a.z)],
-                        color.stroke_width(2),
-                    )
-                }))
                 .map_err(plot_error)?
-                .label(label)
-                .legend(line_glyph(color.stroke_width(2)));
+                .label("structure axis and outline")
+                .legend(line_glyph(TRUNK.stroke_width(2)));
+            let every = if window.is_some() {
+                1
+            } else {
+                (ring2.len() / 60).max(1)
+            };
+            let shown = |set: &Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>| {
+                set.iter()
+                    .step_by(every)
+                    .filter(|(c, _, _)| c.z >= zs.0 && c.z <= zs.1)
+                    .copied()
+                    .collect::<Vec<_>>()
+            };
+            for (set, color, width, label) in [
+                (shown(&predicted), RING2, 4, "predicted (eqs. 6-8): centre, a and n axes"),
+                (shown(&reached), BLACK, 1, "reached after the step"),
+            ] {
+                chart
+                    .draw_series(set.iter().map(|(c, _, n)| {
+                        PathElement::new(
+                            vec![(c.x, c.z), (c.x + n.x, c.z + n.z)],
+                            color.mix(0.7).stroke_width(width.max(2) - 1),
+                        )
+                    }))
+                    .map_err(plot_error)?;
+                chart
+                    .draw_series(set.iter().map(|(c, a, _)| {
+                        PathElement::new(
+                            vec![(c.x, c.z), (c.x + a.x, c.z + a.z)],
+                            color.stroke_width(width),
+                        )
+                    }))
+                    .map_err(plot_error)?
+                    .label(label)
+                    .legend(line_glyph(color.stroke_width(width)));
+                chart
+                    .draw_series(set.iter().map(|(c, _, _)| {
+                        Circle::new((c.x, c.z), (width + 1) as i32, color.filled())
+                    }))
+                    .map_err(plot_error)?;
+            }
+            draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
-        chart
-            .draw_series(
-                predicted
-                    .iter()
-                    .map(|(c, _, _)| Circle::new((c.x, c.z), 2, RING2.filled())),
-            )
-            .map_err(plot_error)?;
-        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         let (top, bottom) = right.split_vertically(480);
         let steps = run.poses.len().max(1) as f64;
         let spans = step_spans(run);
-        let pred_err: Vec<(f64, f64, Ring)> = run
+        let correction: Vec<(f64, f64, f64)> = run
             .poses
             .iter()
             .enumerate()
-            .filter_map(|(i, p)| {
-                predicted_world(p).map(|q| {
-                    let d = (q.translation.vector - moving_truth(p).translation.vector).norm();
-                    (i as f64 + 1.0, d * 1e3, p.moving)
-                })
+            .map(|(i, p)| {
+                let d = p.deviation[0].hypot(p.deviation[1]);
+                let d = if d.is_finite() { d } else { 0.0 };
+                (i as f64 + 1.0, d * 1e3, p.centering_error * 1e3)
             })
             .collect();
-        let hi = pred_err.iter().map(|e| e.1).fold(0.1, f64::max) * 1.15;
+        let hi = correction.iter().map(|e| e.1.max(e.2)).fold(0.1, f64::max) * 1.15;
         let axes = Axes {
             x: 0.5..steps + 0.5,
             y: 0.0..hi,
@@ -817,22 +862,22 @@ pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
         let mut chart = linear_chart(
             &top,
             &STEP_PANEL,
-            "Predicted centre to the centre reached after the step",
+            "Lateral correction |(Δx, Δy)| in the prediction; centring error after the step",
             axes,
         )?;
         phase_bands(&mut chart, &spans, 0.0..hi)?;
-        for (ring, color, label) in [(Ring::One, RING1, "ring 1"), (Ring::Two, RING2, "ring 2")] {
-            chart
-                .draw_series(
-                    pred_err
-                        .iter()
-                        .filter(|e| e.2 == ring)
-                        .map(|e| Circle::new((e.0, e.1), 2, color.filled())),
-                )
-                .map_err(plot_error)?
-                .label(label)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
-        }
+        labelled_line(
+            &mut chart,
+            correction.iter().map(|e| (e.0, e.1)),
+            RING2.mix(0.8),
+            "|(Δx, Δy)| (eq. 5, used by eq. 6)",
+        )?;
+        labelled_line(
+            &mut chart,
+            correction.iter().map(|e| (e.0, e.2)),
+            BLACK.mix(0.7),
+            "distance from the true axis after the step",
+        )?;
         draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         let est: Vec<(f64, f64, f64)> = run
             .poses
