@@ -619,10 +619,14 @@ fn replay_names_the_first_corrupted_step() {
     let path = dir.path().join("poses.csv");
     let text = std::fs::read_to_string(&path).unwrap();
     let (header, rows) = csv_rows(&path);
-    let (dy, d2) = (column(&header, "dy_m"), column(&header, "d2"));
-    // A deviation off by a micrometre at the 8th step (line 9), then a range off by a
-    // millimetre at the 5th (line 6): each time the replay names that step and field.
-    for (row, col, field) in [(7usize, dy, "dy_m"), (4, d2, "dx_m")] {
+    let dy = column(&header, "dy_m");
+    // The moving ring's second ranger at the 5th step.
+    let moving: usize = rows[4][column(&header, "moving_ring")].parse().unwrap();
+    let d = column(&header, &format!("d{}", 3 * (moving - 1) + 2));
+    // A deviation off by a micrometre at the 8th step (line 9), then the moving ring's
+    // range off by a millimetre at the 5th (line 6): each time the replay names that step
+    // and the first field that differs.
+    for (row, col, field) in [(7usize, dy, "dy_m"), (4, d, "dx_m")] {
         let mut lines: Vec<String> = text.lines().map(String::from).collect();
         let mut cells = rows[row].clone();
         let v: f64 = cells[col].parse().unwrap();

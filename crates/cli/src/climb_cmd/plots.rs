@@ -771,7 +771,8 @@ pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
                 Some(w) => w,
                 None => range(pts.iter().map(|a| a[2])),
             };
-            let aspect = (area.dim_in_pixel().1 as f64 - 60.0) / (area.dim_in_pixel().0 as f64 - 80.0);
+            let aspect =
+                (area.dim_in_pixel().1 as f64 - 60.0) / (area.dim_in_pixel().0 as f64 - 80.0);
             let (xs, zs) = square(xs, zs, aspect);
             let axes = Axes {
                 x: xs.0..xs.1,
@@ -784,7 +785,9 @@ pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
             for side in [-1.0, 1.0] {
                 chart
                     .draw_series(LineSeries::new(
-                        axis.iter().filter(visible).map(|a| (a[0] + side * a[3], a[2])),
+                        axis.iter()
+                            .filter(visible)
+                            .map(|a| (a[0] + side * a[3], a[2])),
                         TRUNK.stroke_width(1),
                     ))
                     .map_err(plot_error)?;
@@ -810,7 +813,12 @@ pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
                     .collect::<Vec<_>>()
             };
             for (set, color, width, label) in [
-                (shown(&predicted), RING2, 4, "predicted (eqs. 6-8): centre, a and n axes"),
+                (
+                    shown(&predicted),
+                    RING2,
+                    4,
+                    "predicted (eqs. 6-8): centre, a and n axes",
+                ),
                 (shown(&reached), BLACK, 1, "reached after the step"),
             ] {
                 chart

@@ -101,10 +101,14 @@ pub fn run(a: &ReplayArgs) -> CliResult {
             ))),
         }
     };
-    let scenario = match (&a.scenario, text_of("scenario")?) {
-        (Some(s), _) => s.clone(),
-        (None, Some(s)) => PathBuf::from(s),
-        (None, None) => {
+    let scenario = match (
+        &a.scenario,
+        text_of("scenario_source")?,
+        text_of("scenario")?,
+    ) {
+        (Some(s), _, _) => s.clone(),
+        (None, Some(s), _) | (None, None, Some(s)) => PathBuf::from(s),
+        (None, None, None) => {
             return Err(CliError::input(format!(
                 "{}: no \"scenario\" (give --scenario)",
                 summary_path.display()
