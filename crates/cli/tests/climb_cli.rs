@@ -66,12 +66,17 @@ fn pipe_climb_writes_every_file_and_the_contract_keys() {
     assert_eq!(disk, v);
     let commands = std::fs::read_to_string(dir.path().join("commands.csv")).unwrap();
     let mut lines = commands.lines();
-    assert_eq!(lines.next(), Some("time_s,clamp1,clamp2,l1,l2,l3,l4,l5,l6"));
+    assert_eq!(
+        lines.next(),
+        Some("time_s,clamp1,clamp2,l1,l2,l3,l4,l5,l6,phase")
+    );
     // Every command is within the built-in robot's stroke [0.45, 0.85] m, with at least one
-    // ring clamped at all times.
+    // ring clamped at all times; the pipe is only climbed.
     let mut n = 0;
     for line in lines {
-        let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (numbers, phase) = line.rsplit_once(',').unwrap();
+        assert_eq!(phase, "climb", "{line}");
+        let f: Vec<f64> = numbers.split(',').map(|x| x.parse().unwrap()).collect();
         assert_eq!(f.len(), 9);
         assert!(f[1] + f[2] >= 1.0, "no ring clamped: {line}");
         assert!(f[3..].iter().all(|l| (0.45..=0.85).contains(l)), "{line}");
@@ -91,7 +96,14 @@ fn pipe_climb_writes_every_file_and_the_contract_keys() {
         forces.lines().filter(|l| l.contains(",holding,")).count() as u64,
         v["steps"].as_u64().unwrap()
     );
-    for svg in ["path.svg", "legs.svg", "centering.svg", "forces.svg"] {
+    for svg in [
+        "path.svg",
+        "legs.svg",
+        "centering.svg",
+        "forces.svg",
+        "sensing.svg",
+        "prediction.svg",
+    ] {
         let text = std::fs::read_to_string(dir.path().join(svg)).unwrap();
         assert!(text.starts_with("<svg") && text.contains("<text"), "{svg}");
     }
@@ -557,10 +569,11 @@ fn climb_into(args: &[&str]) -> tempfile::TempDir {
 }
 
 /// `stewart climb replay DIR --json`: exit code and the JSON report.
-fn replay_json(dir: &std::path::Path) -> (Option<i32>, serde_json::Value, String) {
+fn replay_json(dir: &std::path::Path, args: &[&str]) -> (Option<i32>, serde_json::Value, String) {
     let out = stewart()
         .args(["climb", "replay", "--json"])
         .arg(dir)
+        .args(args)
         .output()
         .unwrap();
     let err = String::from_utf8(out.stderr).unwrap();
@@ -596,7 +609,7 @@ fn replay_of_a_run_agrees_bit_for_bit() {
         vec!["--scenario", scenario.path().to_str().unwrap()],
     ] {
         let dir = climb_into(&args);
-        let (code, v, err) = replay_json(dir.path());
+        let (code, v, err) = replay_json(dir.path(), &args);
         assert_eq!(code, Some(0), "{args:?}: {err}\n{v}");
         assert_eq!(v["agree"], true);
         let (_, rows) = csv_rows(&dir.path().join("poses.csv"));
@@ -633,7 +646,7 @@ fn replay_names_the_first_corrupted_step() {
         cells[col] = format!("{}", v + if col == dy { 1e-6 } else { 1e-3 });
         lines[row + 1] = cells.join(",");
         std::fs::write(&path, lines.join("\n") + "\n").unwrap();
-        let (code, v, err) = replay_json(dir.path());
+        let (code, v, err) = replay_json(dir.path(), &[]);
         assert_eq!(code, Some(1), "{err}");
         assert_eq!(v["agree"], false);
         let first = &v["first_difference"];
@@ -691,6 +704,14 @@ fn replay_refuses_bad_input() {
         stewart().args(["climb", "replay"]).arg(dir.path()),
         2,
         "column phase",
+    );
+    // A run of a scenario file: the replay is told the file.
+    let scenario = toml_file(TURN_AND_DESCEND);
+    let file = climb_into(&["--scenario", scenario.path().to_str().unwrap()]);
+    one_line_error(
+        stewart().args(["climb", "replay"]).arg(file.path()),
+        2,
+        "give its file with --scenario",
     );
 }
 

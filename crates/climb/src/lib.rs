@@ -47,8 +47,8 @@ pub mod trajectory;
 pub use config::{ClimbConfig, FkMethod, Predictor, StepRule};
 pub use error::ClimbError;
 pub use report::{
-    ClimbRun, CommandRow, Event, ForcePhase, ForceRow, LegSizing, PoseRow, Sizing, StopReason,
-    Summary,
+    command_phases, ClimbRun, CommandRow, Event, ForcePhase, ForceRow, LegSizing, PoseRow, Sizing,
+    StopReason, Summary,
 };
 pub use robot::{Drive, Encoders, JointLimits, Rangers, RingBody, Robot};
 pub use sim::{climb, climb_with_progress, SimFaults, SimRobot};

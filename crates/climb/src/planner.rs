@@ -53,6 +53,9 @@ pub enum Refusal {
 
 /// The planner's answer for one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
+// A plan is returned once per step and consumed at once; boxing the step would only add
+// an allocation.
+#[allow(clippy::large_enum_variant)]
 pub enum Plan {
     /// Execute this step.
     Step(PlannedStep),

@@ -369,6 +369,66 @@ pub struct PoseRow {
     pub turn: Option<f64>,
 }
 
+impl PoseRow {
+    /// The true world pose of the ring that moved.
+    pub fn moving_truth(&self) -> &Isometry3<f64> {
+        match self.moving {
+            Ring::One => &self.ring1,
+            Ring::Two => &self.ring2,
+        }
+    }
+
+    /// The estimate's error against the truth: the distance between the estimated and the
+    /// true centre of the moving ring (m) and the angle between their frames (degrees).
+    pub fn estimate_error(&self) -> (f64, f64) {
+        pose_error(&self.estimate, self.moving_truth())
+    }
+
+    /// The predicted pose in the world: the prediction (seed eqs. 6–8, in the clamped ring's
+    /// frame) placed on the clamped ring's true pose; `None` when not reported.
+    pub fn predicted_world(&self) -> Option<Isometry3<f64>> {
+        let clamped = match self.moving {
+            Ring::One => &self.ring2,
+            Ring::Two => &self.ring1,
+        };
+        self.predicted.map(|p| clamped * p)
+    }
+
+    /// The prediction's error against the pose reached, as [`PoseRow::estimate_error`];
+    /// `None` when the prediction was not reported.
+    pub fn prediction_error(&self) -> Option<(f64, f64)> {
+        self.predicted_world()
+            .map(|p| pose_error(&p, self.moving_truth()))
+    }
+}
+
+fn pose_error(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
+    (
+        (a.translation.vector - b.translation.vector).norm(),
+        a.rotation.angle_to(&b.rotation).to_degrees(),
+    )
+}
+
+/// The controller's phase of each command vector: that of the step the vector belongs to
+/// or leads to (the first step ending at or after it; after the last step, the last
+/// step's), `None` when the steps did not report their phase. `commands` and `poses` in
+/// time order, as a climb records them.
+pub fn command_phases(
+    commands: &[CommandRow],
+    poses: &[PoseRow],
+) -> Vec<Option<crate::controller::Phase>> {
+    let mut next = 0;
+    commands
+        .iter()
+        .map(|c| {
+            while next < poses.len() && poses[next].time < c.time {
+                next += 1;
+            }
+            poses.get(next).or(poses.last()).and_then(|p| p.phase)
+        })
+        .collect()
+}
+
 /// Something the log should say.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {

@@ -138,6 +138,15 @@ pub fn climb<'py>(
         ));
     }
     let commands_d = columns_dict(py, commands)?;
+    commands_d.set_item(
+        "phase",
+        PyList::new(
+            py,
+            stewart_climb::command_phases(c, &run.poses)
+                .into_iter()
+                .map(|x| x.map_or("", |x| x.as_str())),
+        )?,
+    )?;
     for k in 0..2 {
         commands_d.set_item(
             format!("clamp{}", k + 1),
@@ -193,6 +202,54 @@ pub fn climb<'py>(
         "radius_m".into(),
         p.iter().map(|r| r.radius.unwrap_or(f64::NAN)).collect(),
     ));
+    // For the replay: the turn, the encoder lengths each step was planned from, the
+    // predicted pose (NaN: not reported); the estimate's and prediction's errors.
+    poses.push((
+        "turn_rad".into(),
+        p.iter().map(|r| r.turn.unwrap_or(f64::NAN)).collect(),
+    ));
+    for i in 0..6 {
+        poses.push((
+            format!("e{}", i + 1),
+            p.iter()
+                .map(|r| r.encoders.map_or(f64::NAN, |e| e[i]))
+                .collect(),
+        ));
+    }
+    for (k, c) in ["x", "y", "z", "qw", "qx", "qy", "qz"].iter().enumerate() {
+        poses.push((
+            format!("pred_{c}"),
+            p.iter()
+                .map(|r| {
+                    r.predicted.map_or(f64::NAN, |q| {
+                        let t = q.translation.vector;
+                        let o = q.rotation.quaternion();
+                        [t.x, t.y, t.z, o.w, o.i, o.j, o.k][k]
+                    })
+                })
+                .collect(),
+        ));
+    }
+    poses.push((
+        "estimate_error_m".into(),
+        p.iter().map(|r| r.estimate_error().0).collect(),
+    ));
+    poses.push((
+        "estimate_error_deg".into(),
+        p.iter().map(|r| r.estimate_error().1).collect(),
+    ));
+    poses.push((
+        "prediction_error_m".into(),
+        p.iter()
+            .map(|r| r.prediction_error().map_or(f64::NAN, |e| e.0))
+            .collect(),
+    ));
+    poses.push((
+        "prediction_error_deg".into(),
+        p.iter()
+            .map(|r| r.prediction_error().map_or(f64::NAN, |e| e.1))
+            .collect(),
+    ));
     let poses_d = columns_dict(py, poses)?;
     poses_d.set_item(
         "semicycle",
@@ -209,6 +266,10 @@ pub fn climb<'py>(
     poses_d.set_item(
         "correction",
         PyList::new(py, p.iter().map(|r| correction_name(r.correction)))?,
+    )?;
+    poses_d.set_item(
+        "phase",
+        PyList::new(py, p.iter().map(|r| r.phase.map_or("", |x| x.as_str())))?,
     )?;
 
     let f = &run.forces;

@@ -48,14 +48,17 @@ def test_climb_equals_the_binary(binary: Bin, tmp_path, scenario) -> None:
     assert len(rows) == len(got.poses["time_s"])
     for c, name in enumerate(header):
         col = [r[c] for r in rows]
-        if name == "correction":
+        if name in ("correction", "phase"):
             assert list(got.poses[name]) == col
         else:
             assert_printed(got.poses[name], col, name)
     header, rows = read_csv(out / "commands.csv")
     assert set(got.commands) == set(header)
     for c, name in enumerate(header):
-        assert_printed(got.commands[name], [r[c] for r in rows], name)
+        if name == "phase":
+            assert list(got.commands[name]) == [r[c] for r in rows]
+        else:
+            assert_printed(got.commands[name], [r[c] for r in rows], name)
     log = (out / "log.txt").read_text().splitlines()
     assert len(log) == len(got.events)
 

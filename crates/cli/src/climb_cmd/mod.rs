@@ -175,22 +175,6 @@ fn finish(
             "fk".into(),
             format!("{:?}", loaded.config.fk).to_lowercase().into(),
         );
-        // Where the scenario and the structure came from, for `stewart climb replay`: a
-        // built-in name as given, a file by its absolute path.
-        let source = |p: &std::path::Path| {
-            let file = p.components().count() > 1 || p.extension().is_some_and(|e| e == "toml");
-            file.then(|| std::fs::canonicalize(p).ok())
-                .flatten()
-                .unwrap_or_else(|| p.to_path_buf())
-                .display()
-                .to_string()
-        };
-        if let Some(p) = &a.scenario {
-            m.insert("scenario_source".into(), source(p).into());
-        }
-        if let Some(p) = &a.structure {
-            m.insert("structure".into(), source(p).into());
-        }
         m.insert(
             "predictor".into(),
             format!("{:?}", loaded.config.predictor)

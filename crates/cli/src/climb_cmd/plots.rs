@@ -148,7 +148,7 @@ pub fn path(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
                 .label("ring 2")
                 .legend(|(x, y)| Circle::new((x + 10, y), 3, RING2.filled()));
             phase_marks(&mut chart, run, |p| {
-                let v = super::tables::moving_truth(p).translation.vector;
+                let v = p.moving_truth().translation.vector;
                 (v[i], v[j])
             })?;
             draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
@@ -424,7 +424,9 @@ fn phase_bands(
     let x = chart.x_range();
     let width = (x.end - x.start).max(1e-12);
     let mut named = [false; 3];
-    for &(a, b, phase) in spans {
+    for (i, &(a, b, phase)) in spans.iter().enumerate() {
+        // The last phase lasts to the end of the run (the clamp swap after its last step).
+        let b = if i + 1 == spans.len() { x.end } else { b };
         let (a, b) = (a.max(x.start), b.min(x.end));
         if b <= a {
             continue;
@@ -707,7 +709,6 @@ pub fn sensing(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
 /// `|(Δx, Δy)|` the prediction applied with the centring error left after the step, and the
 /// estimate's error against the truth.
 pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
-    use super::tables::{estimate_error, moving_truth, predicted_world};
     use stewart_kinematics::Vector3;
     let n = ((s.length() / 0.02).ceil() as usize).clamp(2, 50_000);
     let axis: Vec<[f64; 4]> = (0..=n)
@@ -727,22 +728,22 @@ pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
             pose.rotation * Vector3::x() * 0.07,
         )
     };
-    let reached: Vec<_> = ring2.iter().map(|p| frame(moving_truth(p))).collect();
+    let reached: Vec<_> = ring2.iter().map(|p| frame(p.moving_truth())).collect();
     let predicted: Vec<_> = ring2
         .iter()
-        .filter_map(|p| predicted_world(p).map(|q| frame(&q)))
+        .filter_map(|p| p.predicted_world().map(|q| frame(&q)))
         .collect();
     let gap = ring2
         .iter()
         .filter_map(|p| {
-            predicted_world(p)
-                .map(|q| (q.translation.vector - moving_truth(p).translation.vector).norm())
+            p.predicted_world()
+                .map(|q| (q.translation.vector - p.moving_truth().translation.vector).norm())
         })
         .fold(0.0, f64::max);
     // The window: 1.2 m of height around the middle of ring 2's steps.
     let mid_z = ring2
         .get(ring2.len() / 2)
-        .map_or(0.5 * s.length(), |p| moving_truth(p).translation.vector.z);
+        .map_or(0.5 * s.length(), |p| p.moving_truth().translation.vector.z);
     write_svg(file, (1600, 1000), |root| {
         let (title, body) = root.split_vertically(40);
         title
@@ -892,7 +893,7 @@ pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
             .iter()
             .enumerate()
             .map(|(i, p)| {
-                let (m, deg) = estimate_error(p);
+                let (m, deg) = p.estimate_error();
                 (i as f64 + 1.0, m * 1e3, deg)
             })
             .collect();

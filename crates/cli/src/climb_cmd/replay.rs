@@ -19,6 +19,7 @@ use stewart_climb::controller::Phase;
 use stewart_climb::replay::{replay, LoggedStep, ReplayedStep};
 use stewart_climb::rings::Ring;
 use stewart_climb::SimRobot;
+use stewart_formats::builtin;
 
 /// Largest difference accepted in the fields written shortest round-trip (deviation,
 /// radius, predicted pose), m or quaternion units: the replay is expected to agree bit for
@@ -34,10 +35,11 @@ pub const DELTA_TOLERANCE: f64 = 5.1e-6;
 pub struct ReplayArgs {
     /// Directory written by `stewart climb --out DIR` (summary.json and poses.csv).
     dir: PathBuf,
-    /// Scenario file or built-in name replacing the one summary.json names.
+    /// Scenario file or built-in name (default: the built-in one summary.json names; a run
+    /// of a scenario file needs the file here).
     #[arg(long)]
     scenario: Option<PathBuf>,
-    /// Structure file replacing the one summary.json names.
+    /// Structure file replacing the scenario's (the one the run had, if it had one).
     #[arg(long)]
     structure: Option<PathBuf>,
     /// Print the comparison as one JSON document on stdout.
@@ -101,14 +103,19 @@ pub fn run(a: &ReplayArgs) -> CliResult {
             ))),
         }
     };
-    let scenario = match (
-        &a.scenario,
-        text_of("scenario_source")?,
-        text_of("scenario")?,
-    ) {
-        (Some(s), _, _) => s.clone(),
-        (None, Some(s), _) | (None, None, Some(s)) => PathBuf::from(s),
-        (None, None, None) => {
+    let named = text_of("scenario")?;
+    let scenario = match (&a.scenario, named) {
+        (Some(s), _) => s.clone(),
+        (None, Some(s)) if builtin::find(builtin::Family::Climbing, &s).is_some() => {
+            PathBuf::from(s)
+        }
+        (None, Some(s)) => {
+            return Err(CliError::input(format!(
+                "{}: the run's scenario {s:?} is not a built-in one: give its file with --scenario",
+                summary_path.display()
+            )))
+        }
+        (None, None) => {
             return Err(CliError::input(format!(
                 "{}: no \"scenario\" (give --scenario)",
                 summary_path.display()
@@ -126,10 +133,7 @@ pub fn run(a: &ReplayArgs) -> CliResult {
     };
     let run_args = RunArgs {
         scenario: Some(scenario),
-        structure: a
-            .structure
-            .clone()
-            .or(text_of("structure")?.map(PathBuf::from)),
+        structure: a.structure.clone(),
         seed,
         fk: text_of("fk")?,
         predictor: text_of("predictor")?,

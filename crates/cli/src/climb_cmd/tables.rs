@@ -2,20 +2,17 @@
 
 use serde_json::Value;
 use std::fmt::Write;
-use stewart_climb::controller::Phase;
 use stewart_climb::correction::CorrectionMethod;
-use stewart_climb::rings::Ring;
 use stewart_climb::{ClimbRun, CommandRow, ForcePhase, ForceRow, PoseRow, Summary};
 use stewart_kinematics::Isometry3;
 
 /// `commands.csv`: time, clamp states (1 = clamped), the six actuator commands and the
-/// controller's phase (that of
-/// the step the command belongs to or leads to, from the steps' reports).
+/// controller's phase ([`stewart_climb::command_phases`]).
 pub fn commands_csv(rows: &[CommandRow], poses: &[PoseRow]) -> String {
     let mut s = String::with_capacity(rows.len() * 100 + 64);
     s.push_str("time_s,clamp1,clamp2,l1,l2,l3,l4,l5,l6,phase\n");
-    let mut at = PhaseAt::new(poses);
-    for r in rows {
+    let phases = stewart_climb::command_phases(rows, poses);
+    for (r, phase) in rows.iter().zip(phases) {
         let _ = write!(
             s,
             "{:.3},{},{}",
@@ -26,68 +23,9 @@ pub fn commands_csv(rows: &[CommandRow], poses: &[PoseRow]) -> String {
         for l in &r.lengths {
             let _ = write!(s, ",{l:.7}");
         }
-        let _ = writeln!(s, ",{}", at.phase(r.time).map_or("", |p| p.as_str()));
+        let _ = writeln!(s, ",{}", phase.map_or("", |p| p.as_str()));
     }
     s
-}
-
-/// The controller's phase at a time of a run whose steps are `poses`: that of the step the
-/// moment belongs to or leads to (the first step ending at or after it; after the last step,
-/// the last step's); `None` when no step reported its phase. One pass for increasing times.
-struct PhaseAt<'p> {
-    poses: &'p [PoseRow],
-    next: usize,
-}
-
-impl<'p> PhaseAt<'p> {
-    fn new(poses: &'p [PoseRow]) -> Self {
-        PhaseAt { poses, next: 0 }
-    }
-
-    fn phase(&mut self, t: f64) -> Option<Phase> {
-        if self.next > 0 && self.poses.get(self.next - 1).is_some_and(|p| p.time >= t) {
-            self.next = 0;
-        }
-        while self.next < self.poses.len() && self.poses[self.next].time < t {
-            self.next += 1;
-        }
-        self.poses
-            .get(self.next)
-            .or(self.poses.last())
-            .and_then(|p| p.phase)
-    }
-}
-
-/// The estimate's error against the truth: the distance between the estimated and the
-/// true centre of the moving ring (m) and the angle between their frames (degrees).
-pub fn estimate_error(r: &PoseRow) -> (f64, f64) {
-    let truth = moving_truth(r);
-    pose_error(&r.estimate, truth)
-}
-
-/// The predicted pose in the world: the prediction (in the clamped ring's frame) placed on
-/// the clamped ring's true pose; `None` when not reported.
-pub fn predicted_world(r: &PoseRow) -> Option<Isometry3<f64>> {
-    let clamped = match r.moving {
-        Ring::One => &r.ring2,
-        Ring::Two => &r.ring1,
-    };
-    r.predicted.map(|p| clamped * p)
-}
-
-/// The true world pose of the ring that moved in step `r`.
-pub fn moving_truth(r: &PoseRow) -> &Isometry3<f64> {
-    match r.moving {
-        Ring::One => &r.ring1,
-        Ring::Two => &r.ring2,
-    }
-}
-
-fn pose_error(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
-    (
-        (a.translation.vector - b.translation.vector).norm(),
-        a.rotation.angle_to(&b.rotation).to_degrees(),
-    )
 }
 
 /// `poses.csv`: per step, the true poses of both rings, the planner's estimate of the
@@ -192,11 +130,10 @@ fn push_replay_columns(s: &mut String, r: &PoseRow) {
         }
         None => s.push_str(",,,,,,,"),
     }
-    let (e_m, e_deg) = estimate_error(r);
+    let (e_m, e_deg) = r.estimate_error();
     let _ = write!(s, ",{e_m:.9},{e_deg:.6}");
-    match predicted_world(r) {
-        Some(p) => {
-            let (p_m, p_deg) = pose_error(&p, moving_truth(r));
+    match r.prediction_error() {
+        Some((p_m, p_deg)) => {
             let _ = write!(s, ",{p_m:.9},{p_deg:.6}");
         }
         None => s.push_str(",,"),
