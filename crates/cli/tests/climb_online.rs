@@ -64,12 +64,13 @@ fn read(dir: &Path, f: &str) -> String {
 
 /// Checks the interlocks on a `commands.csv`: at least one ring clamped in every row, the
 /// legs still while both rings are clamped, lengths within the stroke, speeds and
-/// accelerations within the drive's limits (up to the file's 0.1 µm rounding).
+/// accelerations within the drive's limits (up to the file's 0.1 µm rounding). The
+/// numeric columns are the first nine (the phase follows).
 fn assert_interlocks(commands: &str) {
     let rows: Vec<Vec<f64>> = commands
         .lines()
         .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .map(|l| l.split(',').take(9).map(|x| x.parse().unwrap()).collect())
         .collect();
     assert!(rows.len() > 10);
     let (v_max, a_max) = (0.05, 0.10);
