@@ -742,6 +742,28 @@ fn phases_and_the_estimate_error_are_logged() {
         let logged: f64 = r[err].parse().unwrap();
         assert!((d - logged).abs() < 2e-7, "{d} vs {logged}");
     }
+    // The sensed points, from the ranges by the rangers' layout (0.36 m, 90°, 210°, 330°).
+    let mut points = 0;
+    for r in &rows {
+        for k in 0..6 {
+            let d = &r[column(&h, &format!("d{}", k + 1))];
+            let (x, y) = (
+                &r[column(&h, &format!("s{}_x_m", k + 1))],
+                &r[column(&h, &format!("s{}_y_m", k + 1))],
+            );
+            if d.is_empty() {
+                assert!(x.is_empty() && y.is_empty());
+                continue;
+            }
+            let d: f64 = d.parse().unwrap();
+            let a = [90.0f64, 210.0, 330.0][k % 3].to_radians();
+            let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+            assert!((x - (0.36 - d) * a.cos()).abs() < 1e-15);
+            assert!((y - (0.36 - d) * a.sin()).abs() < 1e-15);
+            points += 1;
+        }
+    }
+    assert!(points > 300, "{points}");
     // commands.csv: every command vector carries a phase, all three occur, in order.
     let (h, cmds) = csv_rows(&dir.path().join("commands.csv"));
     let p = column(&h, "phase");

@@ -394,6 +394,18 @@ impl PoseRow {
         self.predicted.map(|p| clamped * p)
     }
 
+    /// The sensed points of the six rangers (ring 1's `0..3`, ring 2's `3..6`) in their
+    /// ring's plane, m: `(ρ − d_k)(cos θ_k, sin θ_k)` of each logged range (seed Fig. 4),
+    /// `None` without an echo.
+    pub fn sensed_points(
+        &self,
+        rangers: &crate::robot::Rangers,
+    ) -> [Option<nalgebra::Vector2<f64>>; 6] {
+        std::array::from_fn(|i| {
+            self.ranges[i].map(|d| crate::correction::sensed_point(rangers, i % 3, d))
+        })
+    }
+
     /// The prediction's error against the pose reached, as [`PoseRow::estimate_error`];
     /// `None` when the prediction was not reported.
     pub fn prediction_error(&self) -> Option<(f64, f64)> {

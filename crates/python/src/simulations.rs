@@ -250,6 +250,22 @@ pub fn climb<'py>(
             .map(|r| r.prediction_error().map_or(f64::NAN, |e| e.1))
             .collect(),
     ));
+    // The sensed points of the six rangers in their ring's plane (NaN: no echo).
+    let sensed: Vec<_> = p
+        .iter()
+        .map(|r| r.sensed_points(&file.robot.rangers))
+        .collect();
+    for i in 0..6 {
+        for (c, axis) in ["x", "y"].iter().enumerate() {
+            poses.push((
+                format!("s{}_{axis}_m", i + 1),
+                sensed
+                    .iter()
+                    .map(|s| s[i].map_or(f64::NAN, |v| v[c]))
+                    .collect(),
+            ));
+        }
+    }
     let poses_d = columns_dict(py, poses)?;
     poses_d.set_item(
         "semicycle",

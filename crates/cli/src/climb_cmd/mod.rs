@@ -189,7 +189,7 @@ fn finish(
         )?;
         output::write_atomic(
             &d.join("poses.csv"),
-            tables::poses_csv(&run.poses).as_bytes(),
+            tables::poses_csv(&run.poses, &loaded.robot.rangers).as_bytes(),
         )?;
         output::write_atomic(
             &d.join("forces.csv"),

@@ -3,7 +3,7 @@
 use serde_json::Value;
 use std::fmt::Write;
 use stewart_climb::correction::CorrectionMethod;
-use stewart_climb::{ClimbRun, CommandRow, ForcePhase, ForceRow, PoseRow, Summary};
+use stewart_climb::{ClimbRun, CommandRow, ForcePhase, ForceRow, PoseRow, Rangers, Summary};
 use stewart_kinematics::Isometry3;
 
 /// `commands.csv`: time, clamp states (1 = clamped), the six actuator commands and the
@@ -33,7 +33,7 @@ pub fn commands_csv(rows: &[CommandRow], poses: &[PoseRow]) -> String {
 /// lengths, the rangers' readings (`d1..d3` ring 1, `d4..d6` ring 2; empty: no echo) and the
 /// correction's deviation and radius (seed eq. 5), shortest round-trip; then the columns
 /// of [`REPLAY_COLUMNS`].
-pub fn poses_csv(rows: &[PoseRow]) -> String {
+pub fn poses_csv(rows: &[PoseRow], rangers: &Rangers) -> String {
     let mut s = String::with_capacity(rows.len() * 400 + 512);
     s.push_str("time_s,semicycle,step,moving_ring");
     for p in ["ring1", "ring2", "estimate"] {
@@ -94,7 +94,7 @@ pub fn poses_csv(rows: &[PoseRow]) -> String {
             }
             None => s.push(','),
         }
-        push_replay_columns(&mut s, r);
+        push_replay_columns(&mut s, r, rangers);
         s.push('\n');
     }
     s
@@ -103,8 +103,9 @@ pub fn poses_csv(rows: &[PoseRow]) -> String {
 /// The columns appended for the replay and the prediction: phase, turn, the encoder
 /// lengths the step was planned from, the predicted pose in the clamped ring's frame (all
 /// shortest round-trip, empty when not reported), then the estimate's and the prediction's
-/// errors against the truth.
-fn push_replay_columns(s: &mut String, r: &PoseRow) {
+/// errors against the truth, and the sensed points of the six rangers in their ring's plane
+/// (seed Fig. 4; `s1..s3` ring 1's, `s4..s6` ring 2's; empty: no echo).
+fn push_replay_columns(s: &mut String, r: &PoseRow, rangers: &Rangers) {
     let _ = write!(s, ",{}", r.phase.map_or("", |p| p.as_str()));
     match r.turn {
         Some(v) => {
@@ -138,10 +139,18 @@ fn push_replay_columns(s: &mut String, r: &PoseRow) {
         }
         None => s.push_str(",,"),
     }
+    for p in r.sensed_points(rangers) {
+        match p {
+            Some(p) => {
+                let _ = write!(s, ",{},{}", p.x, p.y);
+            }
+            None => s.push_str(",,"),
+        }
+    }
 }
 
 /// The columns [`poses_csv`] appends after `radius_m`.
-pub const REPLAY_COLUMNS: [&str; 19] = [
+pub const REPLAY_COLUMNS: [&str; 31] = [
     "phase",
     "turn_rad",
     "e1",
@@ -161,6 +170,18 @@ pub const REPLAY_COLUMNS: [&str; 19] = [
     "estimate_error_deg",
     "prediction_error_m",
     "prediction_error_deg",
+    "s1_x_m",
+    "s1_y_m",
+    "s2_x_m",
+    "s2_y_m",
+    "s3_x_m",
+    "s3_y_m",
+    "s4_x_m",
+    "s4_y_m",
+    "s5_x_m",
+    "s5_y_m",
+    "s6_x_m",
+    "s6_y_m",
 ];
 
 fn push_pose(s: &mut String, p: &Isometry3<f64>) {
