@@ -558,7 +558,7 @@ pub fn sensing(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
     let picks = sensing_steps(run);
     let r = &robot.rangers;
     let half = 1e3 * r.mount_radius.max(robot.ring.inner_radius) * 1.12;
-    write_svg(file, (1500, 1060), |root| {
+    write_svg(file, (1500, 1240), |root| {
         let (title, body) = root.split_vertically(44);
         title
             .titled(
@@ -590,17 +590,27 @@ pub fn sensing(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
                 p.radius
                     .map_or("?".to_string(), |v| format!("{:.1} mm", v * 1e3))
             );
-            let axes = Axes {
-                x: -half..half,
-                y: -half..half,
-                x_desc: "x in the ring plane (mm)",
-                y_desc: "y (mm)",
-            };
             let frame = Frame {
                 caption: 14,
                 margin: 10,
                 x_labels: 36,
                 y_labels: 52,
+            };
+            // Equal axes: the x span from the plotting area's shape; room for the legend
+            // below the ring.
+            let (pw, ph) = panel.dim_in_pixel();
+            let plot_w = f64::from(pw.saturating_sub(frame.y_labels + 2 * frame.margin).max(1));
+            let plot_h = f64::from(
+                ph.saturating_sub(frame.x_labels + 2 * frame.margin + frame.caption + 8)
+                    .max(1),
+            );
+            let (y_lo, y_hi) = (-1.75 * half, 1.0 * half);
+            let x_half = 0.5 * (y_hi - y_lo) * plot_w / plot_h;
+            let axes = Axes {
+                x: -x_half..x_half,
+                y: y_lo..y_hi,
+                x_desc: "x in the ring plane (mm)",
+                y_desc: "y (mm)",
             };
             let mut chart = linear_chart(panel, &frame, caption, axes)?;
             let circle = |c: (f64, f64), rad: f64| {
@@ -690,7 +700,7 @@ pub fn sensing(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
                 .map_err(plot_error)?
                 .label("rangers and beams")
                 .legend(|(x, y)| Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], RING2.filled()));
-            draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+            draw_legend(&mut chart, SeriesLabelPosition::LowerMiddle)?;
         }
         if picks.is_empty() {
             panels[0]
