@@ -360,7 +360,7 @@ fn compare(rows: &[Row], replayed: &[ReplayedStep]) -> ([f64; FIELDS.len()], Opt
                 });
             }
         };
-        let Some(values) = replayed_values(r) else {
+        let (Some(step), Some(values)) = (r.step, replayed_values(r)) else {
             note(
                 "step",
                 "executed".into(),
@@ -369,11 +369,7 @@ fn compare(rows: &[Row], replayed: &[ReplayedStep]) -> ([f64; FIELDS.len()], Opt
             max = [f64::INFINITY; FIELDS.len()];
             continue;
         };
-        let method = super::tables::correction_name(
-            r.step
-                .map(|s| s.correction.method)
-                .unwrap_or(stewart_climb::correction::CorrectionMethod::None),
-        );
+        let method = super::tables::correction_name(step.correction.method);
         if method != row.correction {
             note("correction", row.correction.clone(), method.into());
         }
