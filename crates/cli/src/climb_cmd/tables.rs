@@ -3,14 +3,16 @@
 use serde_json::Value;
 use std::fmt::Write;
 use stewart_climb::correction::CorrectionMethod;
-use stewart_climb::{ClimbRun, CommandRow, ForcePhase, ForceRow, PoseRow, Summary};
+use stewart_climb::{ClimbRun, CommandRow, ForcePhase, ForceRow, PoseRow, Rangers, Summary};
 use stewart_kinematics::Isometry3;
 
-/// `commands.csv`: time, clamp states (1 = clamped) and the six actuator commands.
-pub fn commands_csv(rows: &[CommandRow]) -> String {
-    let mut s = String::with_capacity(rows.len() * 90 + 64);
-    s.push_str("time_s,clamp1,clamp2,l1,l2,l3,l4,l5,l6\n");
-    for r in rows {
+/// `commands.csv`: time, clamp states (1 = clamped), the six actuator commands and the
+/// controller's phase ([`stewart_climb::command_phases`]).
+pub fn commands_csv(rows: &[CommandRow], poses: &[PoseRow]) -> String {
+    let mut s = String::with_capacity(rows.len() * 100 + 64);
+    s.push_str("time_s,clamp1,clamp2,l1,l2,l3,l4,l5,l6,phase\n");
+    let phases = stewart_climb::command_phases(rows, poses);
+    for (r, phase) in rows.iter().zip(phases) {
         let _ = write!(
             s,
             "{:.3},{},{}",
@@ -21,7 +23,7 @@ pub fn commands_csv(rows: &[CommandRow]) -> String {
         for l in &r.lengths {
             let _ = write!(s, ",{l:.7}");
         }
-        s.push('\n');
+        let _ = writeln!(s, ",{}", phase.map_or("", |p| p.as_str()));
     }
     s
 }
@@ -29,8 +31,9 @@ pub fn commands_csv(rows: &[CommandRow]) -> String {
 /// `poses.csv`: per step, the true poses of both rings, the planner's estimate of the
 /// moving ring, positions along the structure, centring error and clearance, the commanded
 /// lengths, the rangers' readings (`d1..d3` ring 1, `d4..d6` ring 2; empty: no echo) and the
-/// correction's deviation and radius (seed eq. 5), shortest round-trip.
-pub fn poses_csv(rows: &[PoseRow]) -> String {
+/// correction's deviation and radius (seed eq. 5), shortest round-trip; then the columns
+/// of [`REPLAY_COLUMNS`].
+pub fn poses_csv(rows: &[PoseRow], rangers: &Rangers) -> String {
     let mut s = String::with_capacity(rows.len() * 400 + 512);
     s.push_str("time_s,semicycle,step,moving_ring");
     for p in ["ring1", "ring2", "estimate"] {
@@ -39,8 +42,12 @@ pub fn poses_csv(rows: &[PoseRow]) -> String {
         }
     }
     s.push_str(
-        ",ring1_s_m,ring2_s_m,centering_error_m,clearance_m,delta_m,correction,c1,c2,c3,c4,c5,c6,d1,d2,d3,d4,d5,d6,dx_m,dy_m,radius_m\n",
+        ",ring1_s_m,ring2_s_m,centering_error_m,clearance_m,delta_m,correction,c1,c2,c3,c4,c5,c6,d1,d2,d3,d4,d5,d6,dx_m,dy_m,radius_m",
     );
+    for c in REPLAY_COLUMNS {
+        let _ = write!(s, ",{c}");
+    }
+    s.push('\n');
     for r in rows {
         let _ = write!(
             s,
@@ -83,13 +90,99 @@ pub fn poses_csv(rows: &[PoseRow]) -> String {
         }
         match r.radius {
             Some(v) => {
-                let _ = writeln!(s, ",{v}");
+                let _ = write!(s, ",{v}");
             }
-            None => s.push_str(",\n"),
+            None => s.push(','),
         }
+        push_replay_columns(&mut s, r, rangers);
+        s.push('\n');
     }
     s
 }
+
+/// The columns appended for the replay and the prediction: phase, turn, the encoder
+/// lengths the step was planned from, the predicted pose in the clamped ring's frame (all
+/// shortest round-trip, empty when not reported), then the estimate's and the prediction's
+/// errors against the truth, and the sensed points of the six rangers in their ring's plane
+/// (seed Fig. 4; `s1..s3` ring 1's, `s4..s6` ring 2's; empty: no echo).
+fn push_replay_columns(s: &mut String, r: &PoseRow, rangers: &Rangers) {
+    let _ = write!(s, ",{}", r.phase.map_or("", |p| p.as_str()));
+    match r.turn {
+        Some(v) => {
+            let _ = write!(s, ",{v}");
+        }
+        None => s.push(','),
+    }
+    match r.encoders {
+        Some(e) => {
+            for v in e {
+                let _ = write!(s, ",{v}");
+            }
+        }
+        None => s.push_str(",,,,,,"),
+    }
+    match &r.predicted {
+        Some(p) => {
+            let t = p.translation.vector;
+            let q = p.rotation.quaternion();
+            for v in [t.x, t.y, t.z, q.w, q.i, q.j, q.k] {
+                let _ = write!(s, ",{v}");
+            }
+        }
+        None => s.push_str(",,,,,,,"),
+    }
+    let (e_m, e_deg) = r.estimate_error();
+    let _ = write!(s, ",{e_m:.9},{e_deg:.6}");
+    match r.prediction_error() {
+        Some((p_m, p_deg)) => {
+            let _ = write!(s, ",{p_m:.9},{p_deg:.6}");
+        }
+        None => s.push_str(",,"),
+    }
+    for p in r.sensed_points(rangers) {
+        match p {
+            Some(p) => {
+                let _ = write!(s, ",{},{}", p.x, p.y);
+            }
+            None => s.push_str(",,"),
+        }
+    }
+}
+
+/// The columns [`poses_csv`] appends after `radius_m`.
+pub const REPLAY_COLUMNS: [&str; 31] = [
+    "phase",
+    "turn_rad",
+    "e1",
+    "e2",
+    "e3",
+    "e4",
+    "e5",
+    "e6",
+    "pred_x",
+    "pred_y",
+    "pred_z",
+    "pred_qw",
+    "pred_qx",
+    "pred_qy",
+    "pred_qz",
+    "estimate_error_m",
+    "estimate_error_deg",
+    "prediction_error_m",
+    "prediction_error_deg",
+    "s1_x_m",
+    "s1_y_m",
+    "s2_x_m",
+    "s2_y_m",
+    "s3_x_m",
+    "s3_y_m",
+    "s4_x_m",
+    "s4_y_m",
+    "s5_x_m",
+    "s5_y_m",
+    "s6_x_m",
+    "s6_y_m",
+];
 
 fn push_pose(s: &mut String, p: &Isometry3<f64>) {
     let t = p.translation.vector;
