@@ -12,6 +12,16 @@ use std::path::Path;
 /// The font of every title, label and legend.
 pub const FONT: &str = "sans-serif";
 
+/// Six distinct line colours (one per leg, latency, ...), in a fixed order.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
 /// A drawing area of an SVG picture.
 pub type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
 

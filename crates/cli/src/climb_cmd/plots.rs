@@ -21,14 +21,7 @@ use stewart_climb::{ClimbRun, PoseRow, Robot};
 const RING1: RGBColor = RGBColor(31, 119, 180);
 const RING2: RGBColor = RGBColor(214, 39, 40);
 const TRUNK: RGBColor = RGBColor(140, 110, 80);
-const LEGS: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-];
+const LEGS: [RGBColor; 6] = crate::plot::PALETTE;
 
 /// The frame of the projections in `path.svg`.
 const VIEW: Frame = Frame {

@@ -2,7 +2,6 @@
 
 use serde_json::Value;
 use std::fmt::Write;
-use stewart_climb::correction::CorrectionMethod;
 use stewart_climb::{ClimbRun, CommandRow, ForcePhase, ForceRow, PoseRow, Rangers, Summary};
 use stewart_kinematics::Isometry3;
 
@@ -201,15 +200,7 @@ fn push_pose(s: &mut String, p: &Isometry3<f64>) {
     );
 }
 
-/// Name of a correction method in the files.
-pub fn correction_name(m: CorrectionMethod) -> &'static str {
-    match m {
-        CorrectionMethod::ThreePoints => "three_points",
-        CorrectionMethod::TwoPoints => "two_points",
-        CorrectionMethod::OnePoint => "one_point",
-        CorrectionMethod::None => "none",
-    }
-}
+pub use stewart_climb::protocol::correction_name;
 
 /// The summary's JSON object: the contract's keys, then the extra figures
 /// ([`Summary::to_json`]).

@@ -475,14 +475,7 @@ const PANEL: Frame = Frame {
     x_labels: 44,
     y_labels: 64,
 };
-const COLORS: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-];
+const COLORS: [RGBColor; 6] = crate::plot::PALETTE;
 
 /// `envelope.svg`: RMS position and orientation error against the wind, one line per
 /// latency, the specification dashed; runs that diverged as crosses on the top edge.
