@@ -22,6 +22,44 @@ pub enum Predictor {
     Axis,
 }
 
+/// Which measure step 5's singularity test uses (`[climb] singularity`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Singularity {
+    /// The dimensionless condition number of the 6×6 leg Jacobian
+    /// ([`stewart_kinematics::conditioning`]) against [`ClimbConfig::max_condition`].
+    Legs,
+    /// The seed's test (step 5): the Jacobian `φ_q` of the 49 constraint equations of seed
+    /// eq. (4) ([`stewart_multibody::cpr::CprModel::singularity`]): its size-independent
+    /// condition number against [`ClimbConfig::max_phi_q_condition`], and a change of sign
+    /// of `det φ_q` along a move (a singularity crossed between two samples).
+    PhiQ,
+}
+
+impl Singularity {
+    /// The scenario's name: `legs` or `phi_q`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Singularity::Legs => "legs",
+            Singularity::PhiQ => "phi_q",
+        }
+    }
+
+    /// The measure of a name (`legs`, `phi_q`).
+    ///
+    /// ```
+    /// use stewart_climb::config::Singularity;
+    /// assert_eq!(Singularity::parse("phi_q"), Some(Singularity::PhiQ));
+    /// assert_eq!(Singularity::parse("det"), None);
+    /// ```
+    pub fn parse(s: &str) -> Option<Singularity> {
+        match s {
+            "legs" => Some(Singularity::Legs),
+            "phi_q" => Some(Singularity::PhiQ),
+            _ => None,
+        }
+    }
+}
+
 /// The step Δ of each semicycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepRule {
@@ -85,6 +123,17 @@ pub struct ClimbConfig {
     /// A planned pose whose dimensionless Jacobian condition number exceeds this counts as
     /// a singular configuration and is not executed.
     pub max_condition: f64,
+    /// Which measure step 5's singularity test uses; either one is checked along the whole
+    /// move, every `clearance_step` of actuator travel (see [`crate::planner`]).
+    pub singularity: Singularity,
+    /// With [`Singularity::PhiQ`], a pose whose scaled condition number of `φ_q` exceeds
+    /// this counts as singular (default
+    /// [`stewart_multibody::cpr::SINGULAR_CONDITION`], 2·10⁴).
+    pub max_phi_q_condition: f64,
+    /// Recovery when no step of the semicycle fits ([`crate::planner::Recovery`]): on
+    /// (the default), the planner re-centres, shortens the step and retracts before it
+    /// stops; off, it stops at once as the seed's algorithm does.
+    pub recovery: bool,
     /// Turn around the structure by this angle at the top, degrees (0 = no turn).
     pub turn_deg: f64,
     /// Largest turn of one ring in one semicycle, degrees.
@@ -113,6 +162,9 @@ impl Default for ClimbConfig {
             fk: FkMethod::Newton,
             top_margin: 0.3,
             max_condition: stewart_kinematics::DEFAULT_SINGULAR_CONDITION,
+            singularity: Singularity::Legs,
+            max_phi_q_condition: stewart_multibody::cpr::SINGULAR_CONDITION,
+            recovery: true,
             turn_deg: 0.0,
             turn_step_deg: 10.0,
             descend: false,
@@ -151,6 +203,12 @@ impl ClimbConfig {
         }
         in_range("climb.top_margin", self.top_margin, 0.0, 100.0)?;
         in_range("climb.max_condition", self.max_condition, 1.0, 1e12)?;
+        in_range(
+            "climb.max_phi_q_condition",
+            self.max_phi_q_condition,
+            1.0,
+            1e12,
+        )?;
         in_range("climb.turn_deg", self.turn_deg, -3600.0, 3600.0)?;
         in_range("climb.turn_step_deg", self.turn_step_deg, 0.1, 45.0)?;
         in_range("climb.clearance_step", self.clearance_step, 1e-4, 0.5)?;

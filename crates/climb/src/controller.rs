@@ -22,10 +22,10 @@
 
 use crate::correction::CorrectionMethod;
 use crate::interlock::{Interlock, Verdict};
-use crate::planner::{Plan, Planner, Refusal};
+use crate::planner::{Plan, Planner, Recovery, Refusal};
 use crate::protocol::{
     correction_name, Clamp, ControllerSetup, End, EventMsg, Frame, OperatorCommand, RingId, Sample,
-    SensingReport, Setpoint, StepReport, ToRobot, WirePose,
+    SensingReport, Setpoint, SingularityReport, StepReport, ToRobot, WirePose,
 };
 use crate::report::StopReason;
 use crate::rings::Ring;
@@ -38,6 +38,9 @@ pub const BLIND_STEPS: usize = 3;
 pub const FK_FAILURES_IN_A_ROW: usize = 3;
 /// Steps allowed in one semicycle (a safety net: a semicycle takes about ten).
 pub const MAX_STEPS_PER_SEMICYCLE: usize = 2_000;
+/// Consecutive semicycles made of recovery steps alone (no step of the algorithm) after
+/// which the climb stops: the recovery is not getting anywhere.
+pub const RECOVERY_SEMICYCLES: usize = 3;
 /// Times a request is sent again when its frame does not come before the controller holds.
 pub const RETRIES: usize = 3;
 
@@ -123,6 +126,7 @@ struct Run<'s, 'l> {
     semicycles: usize,
     singular: usize,
     fallbacks: usize,
+    recoveries: usize,
     max_condition: f64,
     turned: [f64; 2],
     climb_time: Option<f64>,
@@ -173,6 +177,7 @@ impl Controller {
             semicycles: 0,
             singular: 0,
             fallbacks: 0,
+            recoveries: 0,
             max_condition: 0.0,
             turned: [0.0; 2],
             climb_time: None,
@@ -193,6 +198,7 @@ impl Controller {
             max_condition: run.max_condition,
             turned_rad: run.turned,
             climb_time: run.climb_time,
+            recoveries: run.recoveries,
         };
         run.link.send(&ToRobot::End(end))?;
         Ok(reason)
@@ -402,6 +408,7 @@ impl Run<'_, '_> {
         let mut blind = 0;
         let mut fk_in_a_row = 0;
         let mut up_semicycles = 0;
+        let mut recovery_only = 0;
         loop {
             if let Some(c) = self.link.operator() {
                 match c {
@@ -460,6 +467,11 @@ impl Run<'_, '_> {
                 return Ok(StopReason::FkFailure);
             }
             let mut steps = 0;
+            // Steps of the algorithm (recovery steps not counted).
+            let mut normal_steps = 0;
+            // The next recovery action to try, in the ladder of this semicycle.
+            let mut ladder = Vec::new();
+            let mut next_action = 0;
             let mut refusal = None;
             let mut finished_phase = false;
             while steps < MAX_STEPS_PER_SEMICYCLE {
@@ -478,7 +490,42 @@ impl Run<'_, '_> {
                             self.singular += 1;
                         }
                         refusal = Some(r);
-                        break;
+                        if !cfg.recovery || normal_steps > 0 {
+                            break;
+                        }
+                        // No step of the algorithm fits in this semicycle: recovery.
+                        if ladder.is_empty() {
+                            ladder = Recovery::ladder(cfg.step.max());
+                        }
+                        let mut found = None;
+                        while next_action < ladder.len() {
+                            let action = ladder[next_action];
+                            next_action += 1;
+                            if let Plan::Step(s) =
+                                planner.recover(&estimate, &echoes, direction, action)
+                            {
+                                found = Some(s);
+                                break;
+                            }
+                        }
+                        match found {
+                            Some(s) => {
+                                self.recoveries += 1;
+                                self.log(format!(
+                                    "ring {}: recover ({r:?}): {}{}",
+                                    moving.number(),
+                                    s.recovery.map_or("", |a| a.name()),
+                                    match s.recovery {
+                                        Some(Recovery::Shorten(d)) => format!(" to Δ = {d:.4} m"),
+                                        Some(Recovery::Retract(x)) =>
+                                            format!(" {:.0} % toward mid-stroke", 100.0 * x),
+                                        _ => String::new(),
+                                    }
+                                ))?;
+                                s
+                            }
+                            None => break,
+                        }
                     }
                 };
                 if step.correction.method != CorrectionMethod::ThreePoints {
@@ -511,6 +558,10 @@ impl Run<'_, '_> {
                 }
                 let collided = self.faults.iter().any(|x| x == "collision");
                 steps += 1;
+                if step.recovery.is_none() {
+                    normal_steps += 1;
+                    refusal = None;
+                }
                 self.max_condition = self.max_condition.max(step.condition);
                 let f = self.sample(None, true)?;
                 let encoders = f.encoders.expect("checked by sample");
@@ -530,6 +581,13 @@ impl Run<'_, '_> {
                         deviation: [step.correction.deviation.x, step.correction.deviation.y],
                         radius: step.correction.radius,
                     }),
+                    singularity: Some(SingularityReport {
+                        legs_condition: step.measures.legs_condition,
+                        phi_q_condition: Some(step.measures.phi_q_condition)
+                            .filter(|c| !c.is_nan()),
+                        phi_q_det: Some(step.measures.phi_q_det).filter(|c| !c.is_nan()),
+                    }),
+                    recovery: step.recovery.map(|a| a.name().to_string()),
                 }))?;
                 if collided {
                     self.log(format!(
@@ -540,6 +598,18 @@ impl Run<'_, '_> {
                 }
                 if fk_in_a_row >= FK_FAILURES_IN_A_ROW {
                     return Ok(StopReason::FkFailure);
+                }
+                if step.recovery.is_some() {
+                    // Plan again from the new readings (top and bottom still end the phase).
+                    if phase == Phase::Up && moving == Ring::Two && self.top {
+                        finished_phase = true;
+                        break;
+                    }
+                    if phase == Phase::Down && moving == Ring::One && self.bottom {
+                        finished_phase = true;
+                        break;
+                    }
+                    continue;
                 }
                 if phase == Phase::Turn {
                     self.turned[ring_index(moving)] += turn;
@@ -557,7 +627,25 @@ impl Run<'_, '_> {
                     break;
                 }
             }
-            if steps == 0 {
+            if normal_steps == 0 && steps > 0 && !finished_phase {
+                recovery_only += 1;
+            } else {
+                recovery_only = 0;
+            }
+            if steps == 0 || recovery_only >= RECOVERY_SEMICYCLES {
+                if cfg.recovery {
+                    self.log(format!(
+                        "ring {}: recovery failed ({} of {} actions tried{})",
+                        moving.number(),
+                        next_action,
+                        ladder.len(),
+                        if recovery_only >= RECOVERY_SEMICYCLES {
+                            format!(", {RECOVERY_SEMICYCLES} semicycles without a step")
+                        } else {
+                            String::new()
+                        }
+                    ))?;
+                }
                 let reason = match refusal {
                     Some(Refusal::Singular) => StopReason::Singular,
                     Some(Refusal::JointLimit) => StopReason::JointLimit,

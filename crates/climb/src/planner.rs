@@ -10,8 +10,30 @@
 //!    `L_max − max(C_i) ≤ Δ` (extension) or `min(C_i) − L_min ≤ Δ` (retraction), or the
 //!    next pose would leave the stroke, exceed a joint's angular range or be near-singular;
 //! 6. swap the clamps and start again with the other ring.
+//!
+//! **The singularity test of step 5 along the move.** The legs follow a straight line in
+//! actuator space from the lengths of the estimated pose to the planned ones (the
+//! synchronized move of [`crate::trajectory`]). The planner samples that line every
+//! `clearance_step` of the longest leg's travel (1 cm by default, as the simulator checks
+//! clearance; about five samples for a 5 cm step), solves the forward kinematics of each
+//! sample (Newton, warm-started from the previous sample) and evaluates there, as
+//! [`MoveMeasures`], both the leg Jacobian's dimensionless condition number and the
+//! seed's measures of `φ_q` (eq. 4): its size-independent condition number and
+//! `det φ_q`. With `singularity = "legs"` the test is the leg condition number against
+//! `max_condition`; with `singularity = "phi_q"` it is the `φ_q` condition number against
+//! `max_phi_q_condition` and, between every two samples, a change of sign of `det φ_q`
+//! (a singularity crossed between samples cannot hide: the determinant is continuous
+//! along the move and vanishes exactly on the singular set). A sample whose forward
+//! kinematics fails is counted singular with either measure.
+//!
+//! **Recovery** ([`Recovery`]): when not a single step of a semicycle fits (stroke, joint
+//! range, singularity), the controller asks the planner, in this order, to re-centre
+//! the free ring on its sensed axis without advancing, to shorten the step (halving Δ down
+//! to [`RECOVERY_MIN_DELTA`]) and to retract (move the free ring halfway, then all the way,
+//! toward its mid-stroke pose relative to the clamped ring), executing the first action
+//! that fits and planning again from the new readings ([`crate::controller`]).
 
-use crate::config::{ClimbConfig, FkMethod, Predictor};
+use crate::config::{ClimbConfig, FkMethod, Predictor, Singularity};
 use crate::correction::{correct, Correction, CorrectionMethod};
 use crate::prediction::{predict, predict_along};
 use crate::rings::{free_pose, kinematic_pose, Ring};
@@ -33,6 +55,198 @@ pub struct PlannedStep {
     pub correction: Correction,
     /// Dimensionless condition number of the leg Jacobian at the planned pose.
     pub condition: f64,
+    /// Both singularity measures along the move ([`MoveMeasures`]).
+    pub measures: MoveMeasures,
+    /// The recovery action this step is, or `None` for a step of the algorithm.
+    pub recovery: Option<Recovery>,
+}
+
+/// Smallest step the recovery's shortening tries, m: halving Δ stops here (5 mm, a tenth
+/// of the default Δ and five encoder-noise-free ranger resolutions).
+pub const RECOVERY_MIN_DELTA: f64 = 0.005;
+
+/// A recovery action, tried when no step of a semicycle fits (in the order of
+/// [`Recovery::LADDER`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Recovery {
+    /// Move the free ring onto its sensed axis point (the correction of eq. 5 alone),
+    /// keeping its orientation and its place along the structure: a small move that
+    /// takes fresh readings from a centred ring.
+    Recentre,
+    /// A step of the algorithm with this shorter Δ, m.
+    Shorten(f64),
+    /// Move the free ring, re-centred, this fraction of the way (translation and rotation)
+    /// toward its mid-stroke pose relative to the clamped ring (the geometry's home pose:
+    /// coaxial, parallel, every leg at mid-stroke).
+    Retract(f64),
+}
+
+impl Recovery {
+    /// The order in which the actions are tried: re-centre; shorten to Δ/2, Δ/4, ...
+    /// down to [`RECOVERY_MIN_DELTA`]; retract halfway, then all the way.
+    pub fn ladder(delta: f64) -> Vec<Recovery> {
+        let mut v = vec![Recovery::Recentre];
+        let mut d = 0.5 * delta;
+        while d >= RECOVERY_MIN_DELTA - 1e-12 {
+            v.push(Recovery::Shorten(d));
+            d *= 0.5;
+        }
+        v.push(Recovery::Retract(0.5));
+        v.push(Recovery::Retract(1.0));
+        v
+    }
+
+    /// The name in the files: `recentre`, `shorten`, `retract`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Recovery::Recentre => "recentre",
+            Recovery::Shorten(_) => "shorten",
+            Recovery::Retract(_) => "retract",
+        }
+    }
+}
+
+/// Step 5's singularity measures along one move, at the planned pose and at every sample
+/// of the straight line in actuator space that leads there (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MoveMeasures {
+    /// Largest dimensionless condition number of the leg Jacobian.
+    pub legs_condition: f64,
+    /// Largest scaled condition number of `φ_q` (seed eq. 4,
+    /// [`stewart_multibody::cpr::SingularityMeasure::scaled_condition_number`]); NaN when
+    /// not computed (the robot cannot be modelled in the constraint formulation).
+    pub phi_q_condition: f64,
+    /// `det φ_q` of smallest magnitude (with its sign); NaN when not computed.
+    pub phi_q_det: f64,
+    /// `det φ_q` changed sign between two samples (or from the start of the move).
+    pub det_sign_change: bool,
+    /// The forward kinematics of a sample failed.
+    pub fk_failed: bool,
+    /// Samples taken, the planned pose included.
+    pub samples: usize,
+}
+
+impl MoveMeasures {
+    /// Whether the move counts as singular under `measure` with the thresholds of `cfg`.
+    pub fn is_singular(&self, measure: Singularity, cfg: &ClimbConfig) -> bool {
+        if self.fk_failed {
+            return true;
+        }
+        match measure {
+            Singularity::Legs => !(self.legs_condition <= cfg.max_condition),
+            Singularity::PhiQ => {
+                self.det_sign_change || !(self.phi_q_condition <= cfg.max_phi_q_condition)
+            }
+        }
+    }
+}
+
+/// The measures of the move from the pose `from` (whose leg lengths the legs hold) to the
+/// pose `to` with lengths `to_lengths`, sampled every `step` of the longest leg's travel
+/// (at least once, at `to`). `model`: the constraint formulation for the `φ_q` measures
+/// (`None`: only the legs'). `phi_q_everywhere`: evaluate the `φ_q` condition number at
+/// every sample (else at `to` only; `det φ_q` is always taken at every sample, it costs a
+/// few microseconds).
+///
+/// ```
+/// use stewart_climb::planner::measure_move;
+/// use stewart_kinematics::{builtin_cpr, fk::ConstraintFk, leg_lengths, pose::from_xyz_rpy_deg};
+/// let g = builtin_cpr();
+/// let model = ConstraintFk::new(&g).unwrap();
+/// let from = g.home_pose();
+/// let to = from_xyz_rpy_deg([0.0, 0.0, from.translation.vector.z + 0.05, 0.0, 0.0, 0.0]);
+/// let m = measure_move(&g, Some(&model), &from, &to, &leg_lengths(&g, &to), 0.01, true);
+/// assert_eq!(m.samples, 5);
+/// assert!(!m.det_sign_change && m.legs_condition < 10.0 && m.phi_q_condition < 1e3);
+/// ```
+pub fn measure_move(
+    g: &Geometry,
+    model: Option<&fk::ConstraintFk>,
+    from: &Isometry3<f64>,
+    to: &Isometry3<f64>,
+    to_lengths: &[f64; 6],
+    step: f64,
+    phi_q_everywhere: bool,
+) -> MoveMeasures {
+    let start = leg_lengths(g, from);
+    let travel = (0..6)
+        .map(|i| (to_lengths[i] - start[i]).abs())
+        .fold(0.0, f64::max);
+    let n = if travel.is_finite() {
+        ((travel / step).ceil() as usize).max(1)
+    } else {
+        1
+    };
+    let det_at = |p: &Isometry3<f64>| -> f64 {
+        model.map_or(f64::NAN, |m| {
+            m.model()
+                .initial_q(p)
+                .map_or(0.0, |q| m.model().determinant(&q))
+        })
+    };
+    let cond_at = |p: &Isometry3<f64>| -> f64 {
+        model.map_or(f64::NAN, |m| {
+            m.model()
+                .initial_q(p)
+                .map_or(f64::INFINITY, |q| m.model().scaled_condition_number(&q))
+        })
+    };
+    let opts = fk::NewtonOptions {
+        tolerance: 1e-10,
+        max_iterations: 30,
+    };
+    let mut m = MoveMeasures {
+        legs_condition: 0.0,
+        phi_q_condition: if model.is_some() { 0.0 } else { f64::NAN },
+        phi_q_det: f64::NAN,
+        det_sign_change: false,
+        fk_failed: false,
+        samples: 0,
+    };
+    let mut previous_det = det_at(from);
+    let mut pose = *from;
+    for j in 1..=n {
+        if j == n {
+            pose = *to;
+        } else {
+            let f = j as f64 / n as f64;
+            let lengths: [f64; 6] =
+                std::array::from_fn(|i| start[i] + (to_lengths[i] - start[i]) * f);
+            match fk::newton(g, &lengths, &pose, &opts) {
+                Ok(s) => pose = s.pose,
+                Err(_) => {
+                    m.fk_failed = true;
+                    continue;
+                }
+            }
+        }
+        m.samples += 1;
+        let c = conditioning(g, &pose).condition_number;
+        m.legs_condition = if c.is_nan() {
+            f64::INFINITY
+        } else {
+            m.legs_condition.max(c)
+        };
+        if model.is_some() {
+            let det = det_at(&pose);
+            if det == 0.0 || (previous_det != 0.0 && det.signum() != previous_det.signum()) {
+                m.det_sign_change = true;
+            }
+            previous_det = det;
+            if !(det.abs() >= m.phi_q_det.abs()) {
+                m.phi_q_det = det;
+            }
+            if phi_q_everywhere || j == n {
+                let c = cond_at(&pose);
+                m.phi_q_condition = if c.is_nan() {
+                    f64::INFINITY
+                } else {
+                    m.phi_q_condition.max(c)
+                };
+            }
+        }
+    }
+    m
 }
 
 /// Why the planner refuses to step further in this semicycle.
@@ -70,6 +284,8 @@ pub struct Planner<'a> {
     radius: [Option<f64>; 2],
     last_kinematic: Isometry3<f64>,
     constraint_fk: Option<fk::ConstraintFk>,
+    /// The constraint formulation for the `φ_q` measures of step 5.
+    phi_q: Option<fk::ConstraintFk>,
     /// Forward-kinematics failures so far.
     pub fk_failures: usize,
 }
@@ -77,7 +293,9 @@ pub struct Planner<'a> {
 impl<'a> Planner<'a> {
     /// A planner for robot `g` (with its stroke and joint ranges), starting from a known
     /// kinematic pose (the installation pose, also the first FK guess). Fails only if the
-    /// constraint formulation is asked for and cannot model the geometry.
+    /// constraint formulation is asked for (`fk = "constraints"` or
+    /// `singularity = "phi_q"`) and cannot model the geometry; otherwise, when it cannot,
+    /// the `φ_q` measures are left out (NaN).
     pub fn new(
         g: &'a Geometry,
         limits: LegLimits,
@@ -90,6 +308,10 @@ impl<'a> Planner<'a> {
             FkMethod::Constraints => Some(fk::ConstraintFk::new(g)?),
             FkMethod::Newton => None,
         };
+        let phi_q = match cfg.singularity {
+            Singularity::PhiQ => Some(fk::ConstraintFk::new(g)?),
+            Singularity::Legs => fk::ConstraintFk::new(g).ok(),
+        };
         Ok(Planner {
             g,
             rangers,
@@ -101,6 +323,7 @@ impl<'a> Planner<'a> {
             radius: [None, None],
             last_kinematic: start,
             constraint_fk,
+            phi_q,
             fk_failures: 0,
         })
     }
@@ -170,6 +393,31 @@ impl<'a> Planner<'a> {
         direction: f64,
         turn: f64,
     ) -> Plan {
+        self.plan_action(estimate, echoes, direction, turn, None)
+    }
+
+    /// A recovery action (see [`Recovery`]) from the estimated kinematic pose `estimate`
+    /// and the free ring's readings `echoes`, checked as a step of the algorithm is
+    /// (stroke, joint range, singularity along the move): the step, or why it does not fit.
+    pub fn recover(
+        &mut self,
+        estimate: &Isometry3<f64>,
+        echoes: &[Echo; 3],
+        direction: f64,
+        action: Recovery,
+    ) -> Plan {
+        self.plan_action(estimate, echoes, direction, 0.0, Some(action))
+    }
+
+    /// Steps 2–4, as a step of the algorithm (`action = None`) or as a recovery action.
+    fn plan_action(
+        &mut self,
+        estimate: &Isometry3<f64>,
+        echoes: &[Echo; 3],
+        direction: f64,
+        turn: f64,
+        action: Option<Recovery>,
+    ) -> Plan {
         let moving = self.clamped.other();
         let q = free_pose(self.clamped, estimate);
         let correction = self.correct(moving, echoes);
@@ -186,11 +434,31 @@ impl<'a> Planner<'a> {
         // Curvature seen: the angle between the axis through both centres and the clamped
         // ring's own axis, over half their separation.
         let kappa = approach.z.clamp(-1.0, 1.0).acos() / (0.5 * separation).max(1e-3);
-        let delta = self.cfg.step.step(kappa);
+        let rule_delta = self.cfg.step.step(kappa);
+        let delta = match action {
+            None => rule_delta,
+            Some(Recovery::Shorten(d)) => d.min(rule_delta),
+            Some(_) => 0.0,
+        };
         let signed = delta * direction;
-        let predicted = match self.cfg.predictor {
-            Predictor::Paper if direction != 0.0 => predict(&q, dev, signed),
-            _ => predict_along(&q, dev, &approach, signed),
+        let centred = || {
+            let mut c = q;
+            c.translation.vector += q.rotation * Vector3::new(dev.x, dev.y, 0.0);
+            c
+        };
+        let predicted = match action {
+            Some(Recovery::Recentre) => Some(centred()),
+            Some(Recovery::Retract(f)) => {
+                let home = free_pose(self.clamped, &self.g.home_pose());
+                let c = centred();
+                let t = c.translation.vector.lerp(&home.translation.vector, f);
+                let r = c.rotation.slerp(&home.rotation, f);
+                Some(Isometry3::from_parts(t.into(), r))
+            }
+            None | Some(Recovery::Shorten(_)) => match self.cfg.predictor {
+                Predictor::Paper if direction != 0.0 => predict(&q, dev, signed),
+                _ => predict_along(&q, dev, &approach, signed),
+            },
         };
         let Some(mut next) = predicted else {
             return Plan::Refuse(Refusal::Degenerate);
@@ -207,7 +475,19 @@ impl<'a> Planner<'a> {
             return Plan::Refuse(Refusal::JointLimit);
         }
         let condition = conditioning(self.g, &kinematic).condition_number;
-        if condition.is_nan() || condition > self.cfg.max_condition {
+        let measure = self.cfg.singularity;
+        // The φ_q condition number costs an SVD of a 49×49 matrix: along the whole move
+        // when it is the test, at the planned pose only when it is logged alone.
+        let measures = measure_move(
+            self.g,
+            self.phi_q.as_ref(),
+            estimate,
+            &kinematic,
+            &lengths,
+            self.cfg.clearance_step,
+            measure == Singularity::PhiQ,
+        );
+        if measures.is_singular(measure, self.cfg) {
             return Plan::Refuse(Refusal::Singular);
         }
         self.last_kinematic = kinematic;
@@ -217,6 +497,8 @@ impl<'a> Planner<'a> {
             delta,
             correction,
             condition,
+            measures,
+            recovery: action,
         })
     }
 

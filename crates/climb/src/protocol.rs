@@ -22,7 +22,7 @@
 //! assert_eq!(serde_json::from_str::<ToRobot>(&line).unwrap(), m);
 //! ```
 
-use crate::config::{ClimbConfig, FkMethod, Predictor, StepRule};
+use crate::config::{ClimbConfig, FkMethod, Predictor, Singularity, StepRule};
 use crate::correction::CorrectionMethod;
 use crate::rings::Ring;
 use crate::robot::{Drive, JointLimits, Rangers};
@@ -143,6 +143,17 @@ pub struct MissionSpec {
     pub fk: String,
     /// Condition number above which a pose is singular.
     pub max_condition: f64,
+    /// Step 5's singularity measure: `legs` or `phi_q` (left out: `legs`).
+    #[serde(default = "default_singularity")]
+    pub singularity: String,
+    /// With `phi_q`: the scaled condition number of `φ_q` above which a pose is singular
+    /// (left out: 2·10⁴).
+    #[serde(default = "default_max_phi_q_condition")]
+    pub max_phi_q_condition: f64,
+    /// Recover when no step fits (re-centre, shorten, retract) before stopping (left out:
+    /// `true`).
+    #[serde(default = "default_true")]
+    pub recovery: bool,
     /// Turn at the top, degrees.
     pub turn_deg: f64,
     /// Largest turn per semicycle, degrees.
@@ -154,6 +165,18 @@ pub struct MissionSpec {
     /// The robot's nominal installation (ring 2 in ring 1): the first forward-kinematics
     /// guess; `null`: the geometry's home pose.
     pub start_pose: Option<WirePose>,
+}
+
+fn default_singularity() -> String {
+    "legs".into()
+}
+
+fn default_max_phi_q_condition() -> f64 {
+    stewart_multibody::cpr::SINGULAR_CONDITION
+}
+
+fn default_true() -> bool {
+    true
 }
 
 /// Robot → controller, once: who it is and what it wants.
@@ -320,6 +343,26 @@ pub struct StepReport {
     /// What the step's correction saw (left out by a controller that does not say).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensing: Option<SensingReport>,
+    /// Step 5's singularity measures along the move (left out by a controller that does
+    /// not say).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub singularity: Option<SingularityReport>,
+    /// The recovery action this step is (`recentre`, `shorten`, `retract`); left out for a
+    /// step of the algorithm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub recovery: Option<String>,
+}
+
+/// Step 5's singularity measures of one step's move (seed eq. 4), worst along it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SingularityReport {
+    /// Largest dimensionless condition number of the leg Jacobian.
+    pub legs_condition: f64,
+    /// Largest scaled condition number of `φ_q` (`null`: not computed).
+    pub phi_q_condition: Option<f64>,
+    /// `det φ_q` of smallest magnitude (`null`: not computed).
+    pub phi_q_det: Option<f64>,
 }
 
 /// What the correction of one step saw (seed eq. 5): the rangers' readings and the
@@ -369,6 +412,9 @@ pub struct End {
     pub turned_rad: [f64; 2],
     /// When the climb up ended, s (`null`: it did not).
     pub climb_time: Option<f64>,
+    /// Recovery steps executed (left out: 0).
+    #[serde(default)]
+    pub recoveries: usize,
 }
 
 /// Controller → robot: a message was refused and not acted on (or the session is refused).
@@ -513,6 +559,9 @@ impl MissionSpec {
             }
             .into(),
             max_condition: cfg.max_condition,
+            singularity: cfg.singularity.as_str().into(),
+            max_phi_q_condition: cfg.max_phi_q_condition,
+            recovery: cfg.recovery,
             turn_deg: cfg.turn_deg,
             turn_step_deg: cfg.turn_step_deg,
             descend: cfg.descend,
@@ -591,6 +640,14 @@ impl Hello {
                 f => return Err(format!("hello.mission.fk = {f:?}: newton or constraints")),
             },
             max_condition: m.max_condition,
+            singularity: Singularity::parse(&m.singularity).ok_or_else(|| {
+                format!(
+                    "hello.mission.singularity = {:?}: legs or phi_q",
+                    m.singularity
+                )
+            })?,
+            max_phi_q_condition: m.max_phi_q_condition,
+            recovery: m.recovery,
             turn_deg: m.turn_deg,
             turn_step_deg: m.turn_step_deg,
             descend: m.descend,

@@ -129,6 +129,8 @@ pub struct Summary {
     pub stroke_violations: usize,
     /// Planned poses refused as near-singular.
     pub singular_configurations: usize,
+    /// Recovery steps executed (re-centre, shorten, retract: [`crate::planner::Recovery`]).
+    pub recoveries: usize,
     /// Forward-kinematics failures on encoder readings.
     pub fk_failures: usize,
     /// Worst dimensionless Jacobian condition number of the executed poses.
@@ -205,6 +207,7 @@ impl Summary {
             "max_universal_joint_angle_deg": self.max_universal_joint_angle_deg,
             "max_spherical_joint_angle_deg": self.max_spherical_joint_angle_deg,
             "joint_limit_violations": self.joint_limit_violations,
+            "recoveries": self.recoveries,
             "max_leg_force_n": self.sizing.peak_leg_force_n(),
             "max_clamp_normal_force_n": self.sizing.peak_clamp_normal_force_n,
             "sizing": self.sizing.to_json(),
@@ -358,6 +361,17 @@ pub struct PoseRow {
     pub deviation: [f64; 2],
     /// The structure's radius the correction saw, m.
     pub radius: Option<f64>,
+    /// Largest dimensionless condition number of the leg Jacobian along the step's move
+    /// (step 5, [`crate::planner::MoveMeasures`]; NaN: not reported).
+    pub legs_condition: f64,
+    /// Largest scaled condition number of `φ_q` (seed eq. 4) along the move with
+    /// `singularity = "phi_q"`, at the planned pose with `"legs"` (`None`: not computed).
+    pub phi_q_condition: Option<f64>,
+    /// `det φ_q` of smallest magnitude along the move (`None`: not computed).
+    pub phi_q_det: Option<f64>,
+    /// The recovery action the step was (`recentre`, `shorten`, `retract`), `None` for a
+    /// step of the algorithm.
+    pub recovery: Option<&'static str>,
 }
 
 /// Something the log should say.

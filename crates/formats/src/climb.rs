@@ -16,6 +16,7 @@ use crate::text::{quote, read_text_capped};
 use crate::FormatError;
 use std::path::Path;
 use stewart_climb::config::RecordedCommands;
+use stewart_climb::config::Singularity;
 use stewart_climb::rings::Ring;
 use stewart_climb::structure::Structure;
 use stewart_climb::{ClimbConfig, ClimbError, FkMethod, Predictor, Robot, StepRule};
@@ -247,6 +248,13 @@ fn read_climb(c: &mut Section<'_>, cfg: &mut ClimbConfig) -> Result<()> {
     }
     set(c, "top_margin", &mut cfg.top_margin)?;
     set(c, "max_condition", &mut cfg.max_condition)?;
+    if let Some(m) = c.opt_choice("singularity", &["legs", "phi_q"])? {
+        cfg.singularity = Singularity::parse(m).unwrap_or(cfg.singularity);
+    }
+    set(c, "max_phi_q_condition", &mut cfg.max_phi_q_condition)?;
+    if let Some(r) = c.opt_bool("recovery")? {
+        cfg.recovery = r;
+    }
     set(c, "turn_deg", &mut cfg.turn_deg)?;
     set(c, "turn_step_deg", &mut cfg.turn_step_deg)?;
     if let Some(d) = c.opt_bool("descend")? {
@@ -409,6 +417,32 @@ mod tests {
         let e = err(&format!("{PIPE}[climb]\nn_cycles = 99999999999\n"));
         assert!(
             e.contains("line 6: climb.n_cycles = 99999999999 must be in 1..=1000000"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_singularity_measure_is_read_and_a_wrong_name_is_blamed() {
+        let s = parse(
+            &format!("{PIPE}[climb]\nsingularity = \"phi_q\"\nmax_phi_q_condition = 5e3\nrecovery = false\n"),
+            "s.toml",
+            "s",
+        )
+        .unwrap();
+        assert_eq!(s.config.singularity, Singularity::PhiQ);
+        assert_eq!(s.config.max_phi_q_condition, 5e3);
+        assert!(!s.config.recovery);
+        let d = parse(PIPE, "s.toml", "s").unwrap();
+        assert_eq!(d.config.singularity, Singularity::Legs);
+        assert!(d.config.recovery);
+        let e = err(&format!("{PIPE}[climb]\nsingularity = \"det\"\n"));
+        assert_eq!(
+            e,
+            "s.toml: line 6: climb.singularity = \"det\" must be one of legs, phi_q"
+        );
+        let e = err(&format!("{PIPE}[climb]\nmax_phi_q_condition = 0.5\n"));
+        assert!(
+            e.starts_with("s.toml: line 6: climb.max_phi_q_condition = 0.5 must be"),
             "{e}"
         );
     }

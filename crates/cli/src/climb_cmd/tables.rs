@@ -28,8 +28,11 @@ pub fn commands_csv(rows: &[CommandRow]) -> String {
 
 /// `poses.csv`: per step, the true poses of both rings, the planner's estimate of the
 /// moving ring, positions along the structure, centring error and clearance, the commanded
-/// lengths, the rangers' readings (`d1..d3` ring 1, `d4..d6` ring 2; empty: no echo) and the
-/// correction's deviation and radius (seed eq. 5), shortest round-trip.
+/// lengths, the rangers' readings (`d1..d3` ring 1, `d4..d6` ring 2; empty: no echo), the
+/// correction's deviation and radius (seed eq. 5), shortest round-trip, step 5's
+/// singularity measures along the move (`legs_condition`, `phi_q_condition`, `phi_q_det`;
+/// empty: not computed) and the recovery action the step was (empty: a step of the
+/// algorithm).
 pub fn poses_csv(rows: &[PoseRow]) -> String {
     let mut s = String::with_capacity(rows.len() * 400 + 512);
     s.push_str("time_s,semicycle,step,moving_ring");
@@ -39,7 +42,7 @@ pub fn poses_csv(rows: &[PoseRow]) -> String {
         }
     }
     s.push_str(
-        ",ring1_s_m,ring2_s_m,centering_error_m,clearance_m,delta_m,correction,c1,c2,c3,c4,c5,c6,d1,d2,d3,d4,d5,d6,dx_m,dy_m,radius_m\n",
+        ",ring1_s_m,ring2_s_m,centering_error_m,clearance_m,delta_m,correction,c1,c2,c3,c4,c5,c6,d1,d2,d3,d4,d5,d6,dx_m,dy_m,radius_m,legs_condition,phi_q_condition,phi_q_det,recovery\n",
     );
     for r in rows {
         let _ = write!(
@@ -83,10 +86,19 @@ pub fn poses_csv(rows: &[PoseRow]) -> String {
         }
         match r.radius {
             Some(v) => {
-                let _ = writeln!(s, ",{v}");
+                let _ = write!(s, ",{v}");
             }
-            None => s.push_str(",\n"),
+            None => s.push(','),
         }
+        for v in [Some(r.legs_condition), r.phi_q_condition, r.phi_q_det] {
+            match v {
+                Some(v) if v.is_finite() => {
+                    let _ = write!(s, ",{v:e}");
+                }
+                _ => s.push(','),
+            }
+        }
+        let _ = writeln!(s, ",{}", r.recovery.unwrap_or(""));
     }
     s
 }

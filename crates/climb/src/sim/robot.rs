@@ -281,6 +281,7 @@ impl<'a> SimRobot<'a> {
                 sim.semicycles = e.semicycles;
                 sim.tally.singular = e.singular;
                 sim.tally.fallbacks = e.fallbacks;
+                sim.tally.recoveries = e.recoveries;
                 sim.fk_failures = e.fk_failures;
                 sim.tally.max_condition = sim.tally.max_condition.max(e.max_condition);
                 sim.turned = e.turned_rad;

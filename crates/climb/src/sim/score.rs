@@ -27,6 +27,7 @@ pub(super) struct Tally {
     pub(super) singular: usize,
     pub(super) lost_echoes: usize,
     pub(super) fallbacks: usize,
+    pub(super) recoveries: usize,
 }
 
 /// The truth of the step just executed, waiting for the controller's report.
@@ -106,6 +107,10 @@ impl Sim<'_> {
                 }),
                 deviation: sensing.map_or([f64::NAN; 2], |x| x.deviation),
                 radius: sensing.and_then(|x| x.radius),
+                legs_condition: report.singularity.map_or(f64::NAN, |x| x.legs_condition),
+                phi_q_condition: report.singularity.and_then(|x| x.phi_q_condition),
+                phi_q_det: report.singularity.and_then(|x| x.phi_q_det),
+                recovery: report.recovery.as_deref().and_then(recovery_name),
             });
         }
     }
@@ -141,6 +146,7 @@ impl Sim<'_> {
             min_clearance_m: t.min_clearance,
             stroke_violations: t.stroke_violations,
             singular_configurations: t.singular,
+            recoveries: t.recoveries,
             fk_failures: self.fk_failures,
             max_condition_number: t.max_condition.max(cond_now),
             stop_reason: reason,
@@ -180,4 +186,11 @@ impl Sim<'_> {
             events: self.events,
         }
     }
+}
+
+/// The static name of a recovery action on the wire.
+fn recovery_name(s: &str) -> Option<&'static str> {
+    ["recentre", "shorten", "retract"]
+        .into_iter()
+        .find(|n| *n == s)
 }

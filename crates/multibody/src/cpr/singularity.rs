@@ -103,6 +103,30 @@ impl CprModel {
         }
     }
 
+    /// [`SingularityMeasure::scaled_condition_number`] alone (one SVD of the 49×49
+    /// scaled `φ_q`, singular values only): the measure step 5's singularity test needs
+    /// along a move.
+    ///
+    /// ```
+    /// use nalgebra::Isometry3;
+    /// use stewart_multibody::cpr::{hexagonal_layout, CprModel};
+    /// let (base, platform) = hexagonal_layout(0.3, 0.25, 0.2, 0.2);
+    /// let model = CprModel::new(&base, &platform).unwrap();
+    /// let q = model.initial_q(&Isometry3::translation(0.0, 0.0, 0.5)).unwrap();
+    /// let c = model.scaled_condition_number(&q);
+    /// assert_eq!(c, model.singularity(&q).scaled_condition_number);
+    /// ```
+    pub fn scaled_condition_number(&self, q: &SVector<f64, N>) -> f64 {
+        let jac = self.phi_q(q);
+        let l = self.unit_length();
+        let scaled = DMatrix::from_fn(N, N, |i, j| {
+            let r = if row_in_metres(i) { 1.0 / l } else { 1.0 };
+            let c = if column_in_metres(j) { l } else { 1.0 };
+            jac[(i, j)] * r * c
+        });
+        condition(&scaled.singular_values())
+    }
+
     /// The robot's size for [`SingularityMeasure::scaled_condition_number`]: the mean
     /// distance of ring 2's joints from its origin (as the dimensionless leg Jacobian of
     /// `stewart-kinematics`), or 1 m if they all sit at the origin.
