@@ -20,7 +20,8 @@
 //! [`MoveMeasures`], both the leg Jacobian's dimensionless condition number and the
 //! seed's measures of `φ_q` (eq. 4): its size-independent condition number and
 //! `det φ_q`. With `singularity = "legs"` the test is the leg condition number against
-//! `max_condition`; with `singularity = "phi_q"` it is the `φ_q` condition number against
+//! `max_condition` and a change of sign of the leg Jacobian's determinant between two
+//! samples; with `singularity = "phi_q"` it is the `φ_q` condition number against
 //! `max_phi_q_condition` and, between every two samples, a change of sign of `det φ_q`
 //! (a singularity crossed between samples cannot hide: the determinant is continuous
 //! along the move and vanishes exactly on the singular set). A sample whose forward
@@ -120,6 +121,9 @@ pub struct MoveMeasures {
     pub phi_q_det: f64,
     /// `det φ_q` changed sign between two samples (or from the start of the move).
     pub det_sign_change: bool,
+    /// The leg Jacobian's determinant changed sign between two samples (or from the start
+    /// of the move).
+    pub legs_det_sign_change: bool,
     /// The forward kinematics of a sample failed.
     pub fk_failed: bool,
     /// Samples taken, the planned pose included.
@@ -133,7 +137,9 @@ impl MoveMeasures {
             return true;
         }
         match measure {
-            Singularity::Legs => !(self.legs_condition <= cfg.max_condition),
+            Singularity::Legs => {
+                self.legs_det_sign_change || !(self.legs_condition <= cfg.max_condition)
+            }
             Singularity::PhiQ => {
                 self.det_sign_change || !(self.phi_q_condition <= cfg.max_phi_q_condition)
             }
@@ -141,21 +147,34 @@ impl MoveMeasures {
     }
 }
 
+/// Where the first pass's worst value of the tested measure must stay, as a fraction of its
+/// threshold, for the move not to be sampled again ten times more densely.
+///
+/// Near a singularity both condition numbers grow as `C/d`, `d` the distance to it. A
+/// straight move passing at `d_min = C/T` (the threshold `T` just reached) has its samples
+/// `h` apart at `√(d_min² + s²)` from the singularity; both neighbours of the closest point
+/// stay below `T/4` only if `h ≥ 2√15 d_min ≈ 7.7 d_min`. For the built-in robot, `T` is
+/// reached about 0.2° of yaw from its singularity, about 1 mm of leg travel: the 1 cm
+/// samples can step over it, the 1 mm samples of the second pass cannot.
+pub const REFINE_FRACTION: f64 = 0.25;
+
 /// The measures of the move from the pose `from` (whose leg lengths the legs hold) to the
 /// pose `to` with lengths `to_lengths`, sampled every `step` of the longest leg's travel
 /// (at least once, at `to`). `model`: the constraint formulation for the `φ_q` measures
-/// (`None`: only the legs'). `phi_q_everywhere`: evaluate the `φ_q` condition number at
-/// every sample (else at `to` only; `det φ_q` is always taken at every sample, it costs a
-/// few microseconds).
+/// (`None`: only the legs'). `test`: the measure step 5 tests and its threshold; the `φ_q`
+/// condition number (an SVD of a 49×49 matrix) is evaluated at every sample when it is the
+/// test, else at `to` only (`det φ_q` and the legs' measures are always taken at every
+/// sample: microseconds). When the tested measure exceeds [`REFINE_FRACTION`] of its
+/// threshold anywhere, the move is sampled again every `step / 10`.
 ///
 /// ```
-/// use stewart_climb::planner::measure_move;
+/// use stewart_climb::{config::Singularity, planner::measure_move};
 /// use stewart_kinematics::{builtin_cpr, fk::ConstraintFk, leg_lengths, pose::from_xyz_rpy_deg};
 /// let g = builtin_cpr();
 /// let model = ConstraintFk::new(&g).unwrap();
 /// let from = g.home_pose();
 /// let to = from_xyz_rpy_deg([0.0, 0.0, from.translation.vector.z + 0.05, 0.0, 0.0, 0.0]);
-/// let m = measure_move(&g, Some(&model), &from, &to, &leg_lengths(&g, &to), 0.01, true);
+/// let m = measure_move(&g, Some(&model), &from, &to, &leg_lengths(&g, &to), 0.01, (Singularity::PhiQ, 2e4));
 /// assert_eq!(m.samples, 5);
 /// assert!(!m.det_sign_change && m.legs_condition < 10.0 && m.phi_q_condition < 1e3);
 /// ```
@@ -166,14 +185,36 @@ pub fn measure_move(
     to: &Isometry3<f64>,
     to_lengths: &[f64; 6],
     step: f64,
-    phi_q_everywhere: bool,
+    test: (Singularity, f64),
 ) -> MoveMeasures {
+    let first = sample_move(g, model, from, to, to_lengths, step, test.0);
+    let worst = match test.0 {
+        Singularity::Legs => first.legs_condition,
+        Singularity::PhiQ => first.phi_q_condition,
+    };
+    if worst > REFINE_FRACTION * test.1 && worst.is_finite() {
+        sample_move(g, model, from, to, to_lengths, 0.1 * step, test.0)
+    } else {
+        first
+    }
+}
+
+fn sample_move(
+    g: &Geometry,
+    model: Option<&fk::ConstraintFk>,
+    from: &Isometry3<f64>,
+    to: &Isometry3<f64>,
+    to_lengths: &[f64; 6],
+    step: f64,
+    measure: Singularity,
+) -> MoveMeasures {
+    let phi_q_everywhere = measure == Singularity::PhiQ;
     let start = leg_lengths(g, from);
     let travel = (0..6)
         .map(|i| (to_lengths[i] - start[i]).abs())
         .fold(0.0, f64::max);
     let n = if travel.is_finite() {
-        ((travel / step).ceil() as usize).max(1)
+        ((travel / step).ceil() as usize).clamp(1, 100_000)
     } else {
         1
     };
@@ -200,10 +241,12 @@ pub fn measure_move(
         phi_q_condition: if model.is_some() { 0.0 } else { f64::NAN },
         phi_q_det: f64::NAN,
         det_sign_change: false,
+        legs_det_sign_change: false,
         fk_failed: false,
         samples: 0,
     };
     let mut previous_det = det_at(from);
+    let mut previous_legs_det = conditioning(g, from).determinant;
     let mut pose = *from;
     for j in 1..=n {
         if j == n {
@@ -221,15 +264,19 @@ pub fn measure_move(
             }
         }
         m.samples += 1;
-        let c = conditioning(g, &pose).condition_number;
-        m.legs_condition = if c.is_nan() {
+        let c = conditioning(g, &pose);
+        m.legs_condition = if c.condition_number.is_nan() {
             f64::INFINITY
         } else {
-            m.legs_condition.max(c)
+            m.legs_condition.max(c.condition_number)
         };
+        if !(c.determinant * previous_legs_det > 0.0) {
+            m.legs_det_sign_change = true;
+        }
+        previous_legs_det = c.determinant;
         if model.is_some() {
             let det = det_at(&pose);
-            if det == 0.0 || (previous_det != 0.0 && det.signum() != previous_det.signum()) {
+            if !(det * previous_det > 0.0) {
                 m.det_sign_change = true;
             }
             previous_det = det;
@@ -485,7 +532,13 @@ impl<'a> Planner<'a> {
             &kinematic,
             &lengths,
             self.cfg.clearance_step,
-            measure == Singularity::PhiQ,
+            (
+                measure,
+                match measure {
+                    Singularity::Legs => self.cfg.max_condition,
+                    Singularity::PhiQ => self.cfg.max_phi_q_condition,
+                },
+            ),
         );
         if measures.is_singular(measure, self.cfg) {
             return Plan::Refuse(Refusal::Singular);

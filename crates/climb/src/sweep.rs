@@ -49,6 +49,10 @@ pub struct SweepReport {
     pub worst_spherical_joint_angle_deg: f64,
     /// Joint-range violations over all runs.
     pub joint_limit_violations: usize,
+    /// Recovery steps over all runs ([`crate::planner::Recovery`]).
+    pub recoveries: usize,
+    /// Runs that needed at least one recovery step.
+    pub runs_with_recoveries: usize,
 }
 
 /// Climbs one random palm per seed in `seeds` (shape from `ranges`, noise from the same
@@ -123,6 +127,8 @@ fn report(runs: Vec<SweepRun>) -> SweepReport {
         worst_universal_joint_angle_deg: fold(&|s| s.max_universal_joint_angle_deg, 0.0, f64::max),
         worst_spherical_joint_angle_deg: fold(&|s| s.max_spherical_joint_angle_deg, 0.0, f64::max),
         joint_limit_violations: ok.iter().map(|s| s.joint_limit_violations).sum(),
+        recoveries: ok.iter().map(|s| s.recoveries).sum(),
+        runs_with_recoveries: ok.iter().filter(|s| s.recoveries > 0).count(),
         runs,
     }
 }

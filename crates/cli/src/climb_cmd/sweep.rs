@@ -81,11 +81,13 @@ pub fn run(a: &SweepArgs) -> CliResult {
         );
         let _ = writeln!(
             out,
-            "  collisions {}, stroke violations {}, joint-range violations {}, FK failures {}",
+            "  collisions {}, stroke violations {}, joint-range violations {}, FK failures {}, recoveries {} (in {} climbs)",
             report.collisions,
             report.stroke_violations,
             report.joint_limit_violations,
-            report.fk_failures
+            report.fk_failures,
+            report.recoveries,
+            report.runs_with_recoveries
         );
         let _ = writeln!(
             out,
@@ -134,6 +136,8 @@ fn report_json(r: &SweepReport, scenario: &str) -> serde_json::Value {
         "worst_condition_number": r.worst_condition_number,
         "slowest_speed_m_per_min": r.slowest_speed_m_per_min,
         "joint_limit_violations": r.joint_limit_violations,
+        "recoveries": r.recoveries,
+        "runs_with_recoveries": r.runs_with_recoveries,
         "worst_universal_joint_angle_deg": r.worst_universal_joint_angle_deg,
         "worst_spherical_joint_angle_deg": r.worst_spherical_joint_angle_deg,
         "failures": failures,
