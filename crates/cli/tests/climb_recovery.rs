@@ -8,17 +8,21 @@ use common::{json_stdout, one_line_error, stewart, toml_file};
 
 const PALM: &str = include_str!("../../../scenarios/palm.toml");
 
-/// The built-in palm scenario with `noise_sigma` of range noise and `extra` lines added to
-/// its `[climb]` table (the last table of the file).
-fn palm(noise_sigma: &str, extra: &str) -> tempfile::NamedTempFile {
+/// The built-in palm scenario with `noise_sigma` of range noise and the `[climb]` keys of
+/// `set` (lines `key = value`) set in place of the file's own.
+fn palm(noise_sigma: &str, set: &str) -> tempfile::NamedTempFile {
     let old = "noise_sigma = 0.002 ";
     assert!(PALM.contains(old));
-    let text = PALM.replacen(old, &format!("noise_sigma = {noise_sigma} "), 1);
-    assert!(
-        text.trim_end().ends_with("clearance checks"),
-        "[climb] must stay last"
-    );
-    toml_file(&format!("{text}\n{extra}\n"))
+    let mut text = PALM.replacen(old, &format!("noise_sigma = {noise_sigma} "), 1);
+    for line in set.lines() {
+        let key = line.split('=').next().unwrap().trim();
+        let at = text
+            .find(&format!("\n{key} = "))
+            .unwrap_or_else(|| panic!("no {key} in the palm scenario"));
+        let end = at + 1 + text[at + 1..].find('\n').unwrap();
+        text.replace_range(at + 1..end, line);
+    }
+    toml_file(&text)
 }
 
 fn climb(
