@@ -138,10 +138,14 @@ impl MoveMeasures {
         }
         match measure {
             Singularity::Legs => {
-                self.legs_det_sign_change || !(self.legs_condition <= cfg.max_condition)
+                self.legs_det_sign_change
+                    || self.legs_condition.is_nan()
+                    || self.legs_condition > cfg.max_condition
             }
             Singularity::PhiQ => {
-                self.det_sign_change || !(self.phi_q_condition <= cfg.max_phi_q_condition)
+                self.det_sign_change
+                    || self.phi_q_condition.is_nan()
+                    || self.phi_q_condition > cfg.max_phi_q_condition
             }
         }
     }
@@ -270,17 +274,17 @@ fn sample_move(
         } else {
             m.legs_condition.max(c.condition_number)
         };
-        if !(c.determinant * previous_legs_det > 0.0) {
+        if !same_sign(c.determinant, previous_legs_det) {
             m.legs_det_sign_change = true;
         }
         previous_legs_det = c.determinant;
         if model.is_some() {
             let det = det_at(&pose);
-            if !(det * previous_det > 0.0) {
+            if !same_sign(det, previous_det) {
                 m.det_sign_change = true;
             }
             previous_det = det;
-            if !(det.abs() >= m.phi_q_det.abs()) {
+            if m.phi_q_det.is_nan() || det.abs() < m.phi_q_det.abs() {
                 m.phi_q_det = det;
             }
             if phi_q_everywhere || j == n {
@@ -296,6 +300,11 @@ fn sample_move(
     m
 }
 
+/// Whether `a` and `b` are both non-zero with the same sign (`false` for a zero or a NaN).
+fn same_sign(a: f64, b: f64) -> bool {
+    (a > 0.0 && b > 0.0) || (a < 0.0 && b < 0.0)
+}
+
 /// Why the planner refuses to step further in this semicycle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Refusal {
@@ -309,7 +318,8 @@ pub enum Refusal {
     Degenerate,
 }
 
-/// The planner's answer for one step.
+/// The planner's answer for one step (built and consumed once per step: not boxed).
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Plan {
     /// Execute this step.

@@ -428,7 +428,8 @@ pub struct Reject {
     pub fatal: bool,
 }
 
-/// Every controller → robot message.
+/// Every controller → robot message (sent one at a time: the report is not boxed).
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum ToRobot {

@@ -54,7 +54,13 @@ fn a_random_palm_with_5_mm_range_noise_recovers_instead_of_stopping() {
         recovery: false,
         ..ClimbConfig::default()
     };
-    let r = sweep(159..160, &noisy(0.005), &off, &PalmRanges::envelope(), &|| {});
+    let r = sweep(
+        159..160,
+        &noisy(0.005),
+        &off,
+        &PalmRanges::envelope(),
+        &|| {},
+    );
     let s = r.runs[0].outcome.as_ref().unwrap();
     assert_eq!(s.stop_reason, stewart_climb::StopReason::StrokeLimit);
     let r = sweep(
