@@ -67,7 +67,7 @@ pub struct PlannedStep {
 pub const RECOVERY_MIN_DELTA: f64 = 0.005;
 
 /// A recovery action, tried when no step of a semicycle fits (in the order of
-/// [`Recovery::LADDER`]).
+/// [`Recovery::ladder`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Recovery {
     /// Move the free ring onto its sensed axis point (the correction of eq. 5 alone),
