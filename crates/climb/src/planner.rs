@@ -535,9 +535,14 @@ impl<'a> Planner<'a> {
         let measure = self.cfg.singularity;
         // The φ_q condition number costs an SVD of a 49×49 matrix: along the whole move
         // when it is the test, at the planned pose only when it is logged alone.
+        // With the legs' test, φ_q is only logged: left out when nothing is recorded.
+        let model = match measure {
+            Singularity::Legs if !self.cfg.record => None,
+            _ => self.phi_q.as_ref(),
+        };
         let measures = measure_move(
             self.g,
-            self.phi_q.as_ref(),
+            model,
             estimate,
             &kinematic,
             &lengths,

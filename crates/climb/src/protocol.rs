@@ -144,16 +144,24 @@ pub struct MissionSpec {
     /// Condition number above which a pose is singular.
     pub max_condition: f64,
     /// Step 5's singularity measure: `legs` or `phi_q` (left out: `legs`).
-    #[serde(default = "default_singularity")]
+    #[serde(default = "default_singularity", skip_serializing_if = "is_legs")]
     pub singularity: String,
     /// With `phi_q`: the scaled condition number of `φ_q` above which a pose is singular
     /// (left out: 2·10⁴).
-    #[serde(default = "default_max_phi_q_condition")]
+    #[serde(
+        default = "default_max_phi_q_condition",
+        skip_serializing_if = "is_default_max_phi_q_condition"
+    )]
     pub max_phi_q_condition: f64,
     /// Recover when no step fits (re-centre, shorten, retract) before stopping (left out:
     /// `true`).
-    #[serde(default = "default_true")]
+    #[serde(default = "default_true", skip_serializing_if = "is_true")]
     pub recovery: bool,
+    /// The robot keeps the per-step log: the controller then also computes what is only
+    /// logged (with `singularity = "legs"`, the `φ_q` condition number at the planned pose,
+    /// an SVD of a 49×49 matrix per step). Left out: `false`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub record: bool,
     /// Turn at the top, degrees.
     pub turn_deg: f64,
     /// Largest turn per semicycle, degrees.
@@ -177,6 +185,24 @@ fn default_max_phi_q_condition() -> f64 {
 
 fn default_true() -> bool {
     true
+}
+
+// The defaults are left out when writing, so that a mission without the optional fields
+// reads and writes back the same line.
+fn is_legs(s: &str) -> bool {
+    s == "legs"
+}
+
+fn is_default_max_phi_q_condition(v: &f64) -> bool {
+    *v == stewart_multibody::cpr::SINGULAR_CONDITION
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// Robot → controller, once: who it is and what it wants.
@@ -413,7 +439,7 @@ pub struct End {
     /// When the climb up ended, s (`null`: it did not).
     pub climb_time: Option<f64>,
     /// Recovery steps executed (left out: 0).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "is_zero")]
     pub recoveries: usize,
 }
 
@@ -563,6 +589,7 @@ impl MissionSpec {
             singularity: cfg.singularity.as_str().into(),
             max_phi_q_condition: cfg.max_phi_q_condition,
             recovery: cfg.recovery,
+            record: cfg.record,
             turn_deg: cfg.turn_deg,
             turn_step_deg: cfg.turn_step_deg,
             descend: cfg.descend,
@@ -652,7 +679,7 @@ impl Hello {
             turn_deg: m.turn_deg,
             turn_step_deg: m.turn_step_deg,
             descend: m.descend,
-            record: false,
+            record: m.record,
             ..ClimbConfig::default()
         };
         config
