@@ -318,3 +318,32 @@ fn a_public_address_needs_a_token_and_a_wrong_token_is_refused() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn the_palm_with_10_mm_of_injected_range_noise_recovers_over_the_wire() {
+    // `climb robot --ranger-noise 0.01` on the built-in palm: without recovery the climb
+    // stops 6.9 m up with stroke_limit; the controller recovers and reaches the top.
+    let server = Server::start(&[]);
+    let dir = tempfile::tempdir().unwrap();
+    let out = stewart()
+        .args([
+            "climb",
+            "robot",
+            "--json",
+            "--connect",
+            &server.addr(),
+            "--ranger-noise",
+            "0.01",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["stop_reason"], "reached_top", "{v}");
+    assert!(v["recoveries"].as_u64().unwrap() >= 1, "{v}");
+    assert_eq!(v["stroke_violations"], 0);
+    assert_interlocks(&read(dir.path(), "commands.csv"));
+}
