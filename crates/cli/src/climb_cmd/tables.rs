@@ -31,7 +31,9 @@ pub fn commands_csv(rows: &[CommandRow], poses: &[PoseRow]) -> String {
 /// moving ring, positions along the structure, centring error and clearance, the commanded
 /// lengths, the rangers' readings (`d1..d3` ring 1, `d4..d6` ring 2; empty: no echo) and the
 /// correction's deviation and radius (seed eq. 5), shortest round-trip; then the columns
-/// of [`REPLAY_COLUMNS`].
+/// of [`REPLAY_COLUMNS`]; then step 5's singularity measures along the move
+/// (`legs_condition`, `phi_q_condition`, `phi_q_det`; empty: not computed) and the recovery
+/// action the step was (empty: a step of the algorithm).
 pub fn poses_csv(rows: &[PoseRow], rangers: &Rangers) -> String {
     let mut s = String::with_capacity(rows.len() * 400 + 512);
     s.push_str("time_s,semicycle,step,moving_ring");
@@ -46,7 +48,7 @@ pub fn poses_csv(rows: &[PoseRow], rangers: &Rangers) -> String {
     for c in REPLAY_COLUMNS {
         let _ = write!(s, ",{c}");
     }
-    s.push('\n');
+    s.push_str(",legs_condition,phi_q_condition,phi_q_det,recovery\n");
     for r in rows {
         let _ = write!(
             s,
@@ -94,7 +96,15 @@ pub fn poses_csv(rows: &[PoseRow], rangers: &Rangers) -> String {
             None => s.push(','),
         }
         push_replay_columns(&mut s, r, rangers);
-        s.push('\n');
+        for v in [Some(r.legs_condition), r.phi_q_condition, r.phi_q_det] {
+            match v {
+                Some(v) if v.is_finite() => {
+                    let _ = write!(s, ",{v:e}");
+                }
+                _ => s.push(','),
+            }
+        }
+        let _ = writeln!(s, ",{}", r.recovery.unwrap_or(""));
     }
     s
 }
