@@ -110,14 +110,14 @@ fn both_singularity_measures_climb_the_builtin_palm_alike() {
     // Far from any singularity the measure does not change a single command.
     let read = |d: &tempfile::TempDir, f: &str| std::fs::read_to_string(d.path().join(f)).unwrap();
     assert_eq!(read(&legs, "commands.csv"), read(&phi, "commands.csv"));
-    // poses.csv: the measures appended after the existing columns.
+    // poses.csv: the measures appended after the replay's columns.
     for d in [&legs, &phi] {
         let poses = read(d, "poses.csv");
         let header: Vec<&str> = poses.lines().next().unwrap().split(',').collect();
         assert_eq!(
             header[header.len() - 5..],
             [
-                "radius_m",
+                "s6_y_m",
                 "legs_condition",
                 "phi_q_condition",
                 "phi_q_det",

@@ -321,12 +321,10 @@ pub enum Refusal {
     Degenerate,
 }
 
-/// The planner's answer for one step (built and consumed once per step: not boxed).
+/// The planner's answer for one step (built and consumed once per step: not boxed, which
+/// would only add an allocation).
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
-// A plan is returned once per step and consumed at once; boxing the step would only add
-// an allocation.
-#[allow(clippy::large_enum_variant)]
 pub enum Plan {
     /// Execute this step.
     Step(PlannedStep),

@@ -472,9 +472,6 @@ pub struct Reject {
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
-// One message is built, sent and dropped at a time; boxing the report would only add an
-// allocation per step.
-#[allow(clippy::large_enum_variant)]
 pub enum ToRobot {
     /// The answer to `hello`.
     Welcome(Welcome),

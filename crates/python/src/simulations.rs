@@ -257,7 +257,26 @@ pub fn climb<'py>(
             ));
         }
     }
+    // Step 5's measures along the move (NaN: not computed).
+    poses.push((
+        "legs_condition".into(),
+        p.iter().map(|r| r.legs_condition).collect(),
+    ));
+    poses.push((
+        "phi_q_condition".into(),
+        p.iter()
+            .map(|r| r.phi_q_condition.unwrap_or(f64::NAN))
+            .collect(),
+    ));
+    poses.push((
+        "phi_q_det".into(),
+        p.iter().map(|r| r.phi_q_det.unwrap_or(f64::NAN)).collect(),
+    ));
     let poses_d = columns_dict(py, poses)?;
+    poses_d.set_item(
+        "recovery",
+        PyList::new(py, p.iter().map(|r| r.recovery.unwrap_or("")))?,
+    )?;
     poses_d.set_item(
         "semicycle",
         int_column(py, p.iter().map(|r| r.semicycle as i64).collect()),

@@ -48,7 +48,7 @@ def test_climb_equals_the_binary(binary: Bin, tmp_path, scenario) -> None:
     assert len(rows) == len(got.poses["time_s"])
     for c, name in enumerate(header):
         col = [r[c] for r in rows]
-        if name in ("correction", "phase"):
+        if name in ("correction", "phase", "recovery"):
             assert list(got.poses[name]) == col
         else:
             assert_printed(got.poses[name], col, name)
