@@ -108,6 +108,14 @@ impl Recovery {
             Recovery::Retract(_) => "retract",
         }
     }
+
+    /// The name of the files' `s` (`recentre`, `shorten` or `retract`), `None` for any
+    /// other text.
+    pub fn parse_name(s: &str) -> Option<&'static str> {
+        ["recentre", "shorten", "retract"]
+            .into_iter()
+            .find(|n| *n == s)
+    }
 }
 
 /// Step 5's singularity measures along one move, at the planned pose and at every sample

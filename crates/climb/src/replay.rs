@@ -12,6 +12,11 @@
 //! steps (each ring's last three-point radius, the last planned pose as the next forward
 //! kinematics' first guess), which the replay rebuilds by running the steps in order.
 //!
+//! A recovery step (its `recovery` logged) is replayed as the controller made it: the step
+//! of the algorithm refused, then the actions of the semicycle's recovery ladder
+//! ([`Recovery::ladder`]) tried in order from where the semicycle's last recovery left
+//! off, until one fits.
+//!
 //! What the log cannot give is a plan the controller refused (a semicycle ended early
 //! because the next pose would leave the stroke): that attempt's correction is not logged,
 //! though it may update the ring's remembered radius. The replay ignores it; a differing
@@ -36,7 +41,7 @@
 //! ```
 
 use crate::controller::Phase;
-use crate::planner::{Plan, PlannedStep, Planner, Refusal};
+use crate::planner::{Plan, PlannedStep, Planner, Recovery, Refusal};
 use crate::protocol::ControllerSetup;
 use crate::report::PoseRow;
 use crate::rings::Ring;
@@ -58,6 +63,9 @@ pub struct LoggedStep {
     /// Ring 1's ranges (`0..3`) and ring 2's (`3..6`), m (`None`: no echo): the moving
     /// ring's before the step, the clamped ring's at the start of the semicycle.
     pub ranges: [Option<f64>; 6],
+    /// The recovery action the step was (`recentre`, `shorten`, `retract`), `None` for a
+    /// step of the algorithm.
+    pub recovery: Option<&'static str>,
 }
 
 impl LoggedStep {
@@ -71,6 +79,7 @@ impl LoggedStep {
             turn: p.turn?,
             encoders: p.encoders?,
             ranges: p.ranges,
+            recovery: p.recovery,
         })
     }
 
@@ -109,10 +118,15 @@ pub fn replay(setup: &ControllerSetup, steps: &[LoggedStep]) -> Result<Vec<Repla
     )
     .map_err(|e| format!("the constraint formulation cannot model this robot: {e}"))?;
     let mut semicycle = None;
+    // The semicycle's recovery ladder and the next action to try in it.
+    let mut ladder: Vec<Recovery> = Vec::new();
+    let mut next_action = 0;
     let mut out = Vec::with_capacity(steps.len());
     for s in steps {
         if semicycle != Some(s.semicycle) {
             semicycle = Some(s.semicycle);
+            ladder.clear();
+            next_action = 0;
             // Step 6 then 1: the other ring clamped, its rangers locate the centre.
             planner.begin_semicycle(s.moving, &s.echoes(s.moving.other()));
         }
@@ -120,8 +134,23 @@ pub fn replay(setup: &ControllerSetup, steps: &[LoggedStep]) -> Result<Vec<Repla
             Ok(p) => (p, false),
             Err(p) => (p, true),
         };
-        let answer = match planner.plan(&estimate, &s.echoes(s.moving), s.phase.direction(), s.turn)
-        {
+        let echoes = s.echoes(s.moving);
+        let direction = s.phase.direction();
+        let mut plan = planner.plan(&estimate, &echoes, direction, s.turn);
+        if let (Some(_), Plan::Refuse(_)) = (s.recovery, &plan) {
+            if ladder.is_empty() {
+                ladder = Recovery::ladder(setup.config.step.max());
+            }
+            while next_action < ladder.len() {
+                let action = ladder[next_action];
+                next_action += 1;
+                if let p @ Plan::Step(_) = planner.recover(&estimate, &echoes, direction, action) {
+                    plan = p;
+                    break;
+                }
+            }
+        }
+        let answer = match plan {
             Plan::Step(p) => ReplayedStep {
                 step: Some(p),
                 refusal: None,

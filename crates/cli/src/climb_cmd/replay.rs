@@ -16,6 +16,7 @@ use std::collections::HashMap;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use stewart_climb::controller::Phase;
+use stewart_climb::planner::Recovery;
 use stewart_climb::replay::{replay, LoggedStep, ReplayedStep};
 use stewart_climb::rings::Ring;
 use stewart_climb::SimRobot;
@@ -224,6 +225,7 @@ fn read_poses(path: &Path) -> CliResult<Vec<Row>> {
     let (c_semicycle, c_step, c_moving) = (col("semicycle")?, col("step")?, col("moving_ring")?);
     let (c_phase, c_turn, c_correction) = (col("phase")?, col("turn_rad")?, col("correction")?);
     let (c_e, c_d) = (names("e")?, names("d")?);
+    let c_recovery = index.get("recovery").copied();
     let c_fields: Vec<usize> = FIELDS
         .iter()
         .map(|(f, _)| col(f))
@@ -285,6 +287,14 @@ fn read_poses(path: &Path) -> CliResult<Vec<Row>> {
         for (k, &c) in c_fields.iter().enumerate() {
             values[k] = optional(c)?;
         }
+        // The recovery action (a column of later files; empty: a step of the algorithm).
+        let recovery = match c_recovery {
+            Some(c) if !cells[c].is_empty() => Some(
+                Recovery::parse_name(cells[c])
+                    .ok_or_else(|| bad(c, "a recovery action (recentre, shorten or retract)"))?,
+            ),
+            _ => None,
+        };
         rows.push(Row {
             line: n,
             semicycle,
@@ -296,6 +306,7 @@ fn read_poses(path: &Path) -> CliResult<Vec<Row>> {
                 turn,
                 encoders,
                 ranges,
+                recovery,
             },
             correction: cells[c_correction].to_string(),
             values,

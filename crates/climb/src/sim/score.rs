@@ -119,7 +119,10 @@ impl Sim<'_> {
                 legs_condition: report.singularity.map_or(f64::NAN, |x| x.legs_condition),
                 phi_q_condition: report.singularity.and_then(|x| x.phi_q_condition),
                 phi_q_det: report.singularity.and_then(|x| x.phi_q_det),
-                recovery: report.recovery.as_deref().and_then(recovery_name),
+                recovery: report
+                    .recovery
+                    .as_deref()
+                    .and_then(crate::planner::Recovery::parse_name),
             });
         }
     }
@@ -195,11 +198,4 @@ impl Sim<'_> {
             events: self.events,
         }
     }
-}
-
-/// The static name of a recovery action on the wire.
-fn recovery_name(s: &str) -> Option<&'static str> {
-    ["recentre", "shorten", "retract"]
-        .into_iter()
-        .find(|n| *n == s)
 }
