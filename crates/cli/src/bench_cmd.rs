@@ -80,11 +80,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
         .iter()
         .cycle()
         .take(IK_BATCH_ROWS)
-        .flat_map(|p| {
-            let t = p.translation.vector;
-            let e = stewart_kinematics::pose::euler_parameters(&p.rotation);
-            [t.x, t.y, t.z, e[0], e[1], e[2], e[3]]
-        })
+        .flat_map(rows::quaternion_row)
         .collect();
     let mut batch_lengths = vec![0.0; 6 * IK_BATCH_ROWS];
     let mut within = vec![false; IK_BATCH_ROWS];

@@ -71,19 +71,13 @@ fn the_palm_with_10_mm_range_noise_recovers_and_reaches_the_top() {
     let log = std::fs::read_to_string(dir.path().join("log.txt")).unwrap();
     assert_eq!(log.matches(": recover (").count() as u64, n);
     // The replay re-runs the refused step and the recovery ladder: the same steps.
-    let out = stewart()
-        .args(["climb", "replay", "--json"])
-        .arg(dir.path())
-        .arg("--scenario")
-        .arg(on.path())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let r = json_stdout(
+        stewart()
+            .args(["climb", "replay", "--json"])
+            .arg(dir.path())
+            .arg("--scenario")
+            .arg(on.path()),
     );
-    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(r["agree"], true, "{r}");
     assert_eq!(
         r["steps"].as_u64().unwrap() as usize,

@@ -3,7 +3,7 @@
 //! `cargo test -p stewart-climb --release -- --ignored`.
 
 use stewart_climb::structure::PalmRanges;
-use stewart_climb::sweep::sweep;
+use stewart_climb::sweep::{sweep, SweepReport};
 use stewart_climb::{ClimbConfig, Robot};
 
 #[test]
@@ -16,12 +16,7 @@ fn thousand_random_palms_of_the_envelope() {
         &PalmRanges::envelope(),
         &|| {},
     );
-    let failures: Vec<_> = r
-        .runs
-        .iter()
-        .filter(|x| !x.outcome.as_ref().is_ok_and(|s| s.reached_top))
-        .map(|x| (x.seed, x.outcome.as_ref().map(|s| s.stop_reason)))
-        .collect();
+    let failures = failures(&r);
     assert!(
         r.success_rate >= 0.995,
         "success {} failures {failures:?}",
@@ -41,6 +36,15 @@ fn thousand_random_palms_of_the_envelope() {
 }
 
 /// The built-in robot with `sigma` of range noise.
+/// The seeds that did not reach the top, with their stop reason (or error).
+fn failures(r: &SweepReport) -> Vec<(u64, Result<stewart_climb::StopReason, &String>)> {
+    r.runs
+        .iter()
+        .filter(|x| !x.outcome.as_ref().is_ok_and(|s| s.reached_top))
+        .map(|x| (x.seed, x.outcome.as_ref().map(|s| s.stop_reason)))
+        .collect()
+}
+
 fn noisy(sigma: f64) -> Robot {
     let mut r = Robot::builtin();
     r.rangers.noise_sigma = sigma;
@@ -88,12 +92,7 @@ fn two_hundred_random_palms_with_5_mm_range_noise_reach_the_top() {
         &PalmRanges::envelope(),
         &|| {},
     );
-    let failures: Vec<_> = r
-        .runs
-        .iter()
-        .filter(|x| !x.outcome.as_ref().is_ok_and(|s| s.reached_top))
-        .map(|x| (x.seed, x.outcome.as_ref().map(|s| s.stop_reason)))
-        .collect();
+    let failures = failures(&r);
     eprintln!(
         "recoveries {} in {} climbs",
         r.recoveries, r.runs_with_recoveries

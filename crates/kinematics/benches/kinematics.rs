@@ -24,11 +24,7 @@ fn pose_rows(ps: &[Isometry3<f64>], n: usize) -> Vec<f64> {
     ps.iter()
         .cycle()
         .take(n)
-        .flat_map(|p| {
-            let t = p.translation.vector;
-            let e = stewart_kinematics::pose::euler_parameters(&p.rotation);
-            [t.x, t.y, t.z, e[0], e[1], e[2], e[3]]
-        })
+        .flat_map(rows::quaternion_row)
         .collect()
 }
 

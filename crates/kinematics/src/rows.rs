@@ -206,6 +206,22 @@ pub fn pose_from_row(layout: PoseLayout, row: &[f64]) -> Result<Isometry3<f64>, 
     }
 }
 
+/// The row `[x, y, z, qw, qx, qy, qz]` of a pose (`qw ≥ 0`), the inverse of
+/// [`pose_from_row`] for [`PoseLayout::Quaternion`].
+///
+/// ```
+/// use stewart_kinematics::rows::{pose_from_row, quaternion_row, PoseLayout};
+/// use stewart_kinematics::Isometry3;
+/// let p = Isometry3::translation(0.1, 0.0, 0.6);
+/// assert_eq!(quaternion_row(&p), [0.1, 0.0, 0.6, 1.0, 0.0, 0.0, 0.0]);
+/// assert_eq!(pose_from_row(PoseLayout::Quaternion, &quaternion_row(&p)).unwrap(), p);
+/// ```
+pub fn quaternion_row(p: &Isometry3<f64>) -> [f64; 7] {
+    let t = p.translation.vector;
+    let e = crate::pose::euler_parameters(&p.rotation);
+    [t.x, t.y, t.z, e[0], e[1], e[2], e[3]]
+}
+
 /// The leg lengths (seed eq. 3) of every pose row and whether each lies within the
 /// actuator limits, in parallel blocks of [`BLOCK`] rows.
 ///
@@ -288,9 +304,7 @@ mod tests {
         let mut q = Vec::new();
         let mut m = Vec::new();
         for p in &poses {
-            let t = p.translation.vector;
-            let e = crate::pose::euler_parameters(&p.rotation);
-            q.extend_from_slice(&[t.x, t.y, t.z, e[0], e[1], e[2], e[3]]);
+            q.extend_from_slice(&quaternion_row(p));
             let h = p.to_homogeneous();
             for r in 0..4 {
                 for c in 0..4 {

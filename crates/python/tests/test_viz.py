@@ -31,6 +31,13 @@ def columns_of(df, entity):
     return [c for c in df.columns if c.startswith(entity + ":")]
 
 
+def last_strips(df, entity):
+    """The line strips `entity` holds at the recording's last time, as one array."""
+    col = [c for c in columns_of(df, entity) if "LineStrips3D:strips" in c][0]
+    last = df.sort_values("time")[col].dropna().iloc[-1]
+    return np.array([[np.asarray(pt, dtype=float) for pt in strip] for strip in last])
+
+
 def test_climb_recording_has_the_robot_and_its_legs(tmp_path) -> None:
     r = stewart.climb("pipe")
     path = tmp_path / "climb.rrd"
@@ -43,9 +50,7 @@ def test_climb_recording_has_the_robot_and_its_legs(tmp_path) -> None:
     got = np.concatenate([np.atleast_1d(v) for v in df[col].dropna()])
     np.testing.assert_array_equal(np.unique(got), np.unique(r.poses["c3"]))
     # The legs at the last step join the joints of both rings as the poses place them.
-    legs = [c for c in columns_of(df, "/world/legs") if "LineStrips3D:strips" in c][0]
-    last = df.sort_values("time")[legs].dropna().iloc[-1]
-    strips = np.array([[np.asarray(pt, dtype=float) for pt in strip] for strip in last])
+    strips = last_strips(df, "/world/legs")
     assert strips.shape == (6, 2, 3)
     g = r.scene["geometry"]
     t1, r1 = viz._ring_poses({k: v[-1:] for k, v in r.poses.items() if k.startswith("ring")}, "ring1")
@@ -70,13 +75,9 @@ def test_suspension_recording(tmp_path) -> None:
     np.testing.assert_allclose(np.unique(got), np.unique(want), rtol=0, atol=1e-12)
     # The twelve cables, each ending at its anchor, drawn from the cabin's design position.
     view = r.view()
-    cables = [c for c in columns_of(df, "/world/cables") if "LineStrips3D:strips" in c][0]
-    last = df.sort_values("time")[cables].dropna().iloc[-1]
-    strips = np.array([[np.asarray(pt, dtype=float) for pt in strip] for strip in last])
+    strips = last_strips(df, "/world/cables")
     assert strips.shape == (12, 24, 3)
-    legs = [c for c in columns_of(df, "/world/robot/legs") if "LineStrips3D:strips" in c][0]
-    last_legs = df.sort_values("time")[legs].dropna().iloc[-1]
-    ends = np.array([[np.asarray(pt, dtype=float) for pt in strip] for strip in last_legs])
+    ends = last_strips(df, "/world/robot/legs")
     drawn = np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1)
     np.testing.assert_allclose(drawn, [r.timeseries[f"l{i + 1}_m"][-1] for i in range(6)], atol=1e-5)
     np.testing.assert_allclose(strips[:, -1], view["anchors"] - view["origin"], rtol=1e-6, atol=1e-3)

@@ -58,17 +58,23 @@ fn square(xs: (f64, f64), ys: (f64, f64), aspect: f64) -> ((f64, f64), (f64, f64
     ((cx - w / 2.0, cx + w / 2.0), (cy - h / 2.0, cy + h / 2.0))
 }
 
-/// `path.svg`: the structure's axis and outline with the centres of both rings after each
-/// step, seen from the side (x–z), from the front (y–z) and from above (x–y), to scale.
-pub fn path(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
-    let n = ((s.length() / 0.05).ceil() as usize).clamp(2, 20_000);
-    let axis: Vec<[f64; 4]> = (0..=n)
+/// The structure's axis points and radii `[x, y, z, r]`, every `spacing` metres of arc
+/// length (between 2 and `max` intervals).
+fn axis_samples(s: &Structure, spacing: f64, max: usize) -> Vec<[f64; 4]> {
+    let n = ((s.length() / spacing).ceil() as usize).clamp(2, max);
+    (0..=n)
         .map(|k| {
             let u = s.param_at(s.length() * k as f64 / n as f64);
             let p = s.centerline().eval(u).p;
             [p.x, p.y, p.z, s.radius_profile().at(u)]
         })
-        .collect();
+        .collect()
+}
+
+/// `path.svg`: the structure's axis and outline with the centres of both rings after each
+/// step, seen from the side (x–z), from the front (y–z) and from above (x–y), to scale.
+pub fn path(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
+    let axis = axis_samples(s, 0.05, 20_000);
     let r1: Vec<[f64; 3]> = run
         .poses
         .iter()
@@ -713,14 +719,7 @@ pub fn sensing(file: &Path, robot: &Robot, run: &ClimbRun) -> CliResult<()> {
 /// estimate's error against the truth.
 pub fn prediction(file: &Path, s: &Structure, run: &ClimbRun) -> CliResult<()> {
     use stewart_kinematics::Vector3;
-    let n = ((s.length() / 0.02).ceil() as usize).clamp(2, 50_000);
-    let axis: Vec<[f64; 4]> = (0..=n)
-        .map(|k| {
-            let u = s.param_at(s.length() * k as f64 / n as f64);
-            let p = s.centerline().eval(u).p;
-            [p.x, p.y, p.z, s.radius_profile().at(u)]
-        })
-        .collect();
+    let axis = axis_samples(s, 0.02, 50_000);
     let ring2: Vec<&PoseRow> = run.poses.iter().filter(|p| p.moving == Ring::Two).collect();
     // Axis lengths: a shorter than a step's rise, n across the ring.
     let frame = |pose: &stewart_kinematics::Isometry3<f64>| {
