@@ -31,6 +31,7 @@ use crate::report::StopReason;
 use crate::rings::Ring;
 use crate::sensor::{Echo, LostEcho};
 use crate::trajectory::SyncMove;
+use nalgebra::Isometry3;
 
 /// Consecutive steps without any echo before the climb stops.
 pub const BLIND_STEPS: usize = 3;
@@ -41,6 +42,35 @@ pub const MAX_STEPS_PER_SEMICYCLE: usize = 2_000;
 /// Consecutive semicycles made of recovery steps alone (no step of the algorithm) after
 /// which the climb stops: the recovery is not getting anywhere.
 pub const RECOVERY_SEMICYCLES: usize = 3;
+/// Steps down after the top is found: the first brings the upper ring back to about where
+/// its rangers last saw the structure (up to one step Δ below its end), the second leaves
+/// about a whole step of structure above the ring's plane, more than half the ring's
+/// thickness for its pads (the built-in ring: 30 mm against Δ = 50 mm).
+pub const TOP_RETREAT_STEPS: usize = 2;
+/// Chance, per check, that random dropouts alone pass for the end of the structure.
+pub const TOP_FALSE_ALARM: f64 = 1e-9;
+
+/// Readings of the upper ring without any echo that make the end of the structure: the
+/// fewest `n ≥ 2` with `p³ⁿ ≤` [`TOP_FALSE_ALARM`] for rangers that lose an echo at random
+/// with probability `p` (`None`: never, when `p ≥ 0.9`, rangers that see nothing anyway).
+///
+/// ```
+/// use stewart_climb::controller::top_readings;
+/// assert_eq!(top_readings(0.02), Some(2)); // the built-in rangers: 0.02⁶ = 6e-11
+/// assert_eq!(top_readings(0.4), Some(8)); // 0.4²⁴ = 2.8e-10
+/// assert_eq!(top_readings(1.0), None);
+/// ```
+pub fn top_readings(p: f64) -> Option<usize> {
+    if !(p < 0.9) {
+        return None;
+    }
+    if p <= 0.0 {
+        return Some(2);
+    }
+    let n = (TOP_FALSE_ALARM.ln() / (3.0 * p.ln())).ceil();
+    Some((n as usize).max(2))
+}
+
 /// Times a request is sent again when its frame does not come before the controller holds.
 pub const RETRIES: usize = 3;
 
@@ -153,8 +183,9 @@ struct Run<'s, 'l> {
     max_condition: f64,
     turned: [f64; 2],
     climb_time: Option<f64>,
-    top: bool,
-    bottom: bool,
+    /// Dead reckoning: the two rings' poses in ring 1's frame at the start, chained from
+    /// the forward kinematics of the encoder lengths (the clamped ring stays where it is).
+    world: [Isometry3<f64>; 2],
     faults: Vec<String>,
 }
 
@@ -204,8 +235,7 @@ impl Controller {
             max_condition: 0.0,
             turned: [0.0; 2],
             climb_time: None,
-            top: false,
-            bottom: false,
+            world: [Isometry3::identity(), s.start],
             faults: Vec::new(),
         };
         let reason = match run.mission(&mut planner) {
@@ -270,8 +300,6 @@ impl Run<'_, '_> {
         self.t = f.t;
         self.clamps = f.clamps;
         self.guard.observe(f);
-        self.top = f.top;
-        self.bottom = f.bottom;
         self.faults.clone_from(&f.faults);
     }
 
@@ -432,6 +460,7 @@ impl Run<'_, '_> {
         let mut fk_in_a_row = 0;
         let mut up_semicycles = 0;
         let mut recovery_only = 0;
+        let top_readings = top_readings(self.s.rangers.lost_echo_probability);
         loop {
             if let Some(c) = self.link.operator() {
                 match c {
@@ -490,6 +519,9 @@ impl Run<'_, '_> {
             if fk_in_a_row >= FK_FAILURES_IN_A_ROW {
                 return Ok(StopReason::FkFailure);
             }
+            if semicycle == 1 {
+                self.world[1] = self.world[0] * estimate;
+            }
             let mut steps = 0;
             // Steps of the algorithm (recovery steps not counted).
             let mut normal_steps = 0;
@@ -498,17 +530,57 @@ impl Run<'_, '_> {
             let mut next_action = 0;
             let mut refusal = None;
             let mut finished_phase = false;
+            // Steps down still to make after the top was found.
+            let mut retreat = 0;
             while steps < MAX_STEPS_PER_SEMICYCLE {
                 let f = self.sample(Some(moving), false)?;
-                let echoes = Self::echoes(&f);
-                let turn = if phase == Phase::Turn {
+                let mut echoes = Self::echoes(&f);
+                // The top, from the rangers alone: the upper ring has stepped up and none of
+                // its three rangers finds the structure in `top_readings` readings in a row
+                // (too many for random dropouts). The structure ends below the ring's
+                // plane: step back down ([`TOP_RETREAT_STEPS`]).
+                let mut top_found = retreat > 0;
+                if let Some(n) = top_readings
+                    .filter(|_| !top_found && phase == Phase::Up && moving == Ring::Two)
+                    .filter(|_| steps > 0 && no_echo(&echoes))
+                {
+                    let mut k = 1;
+                    while k < n {
+                        let f = self.sample(Some(moving), false)?;
+                        echoes = Self::echoes(&f);
+                        if !no_echo(&echoes) {
+                            break;
+                        }
+                        k += 1;
+                    }
+                    if k == n {
+                        self.log(format!(
+                            "top: no ranger of ring 2 finds the structure in {n} readings; the structure ends below the ring (step {steps} of semicycle {semicycle}); stepping back down"
+                        ))?;
+                        top_found = true;
+                        retreat = TOP_RETREAT_STEPS;
+                    }
+                }
+                let step_phase = if top_found { Phase::Down } else { phase };
+                let turn = if step_phase == Phase::Turn {
                     let left = turn_total - self.turned[ring_index(moving)];
                     left.signum() * left.abs().min(turn_step)
                 } else {
                     0.0
                 };
-                let step = match planner.plan(&estimate, &echoes, direction, turn) {
+                let step = match planner.plan(&estimate, &echoes, step_phase.direction(), turn) {
                     Plan::Step(s) => s,
+                    Plan::Refuse(r) if top_found => {
+                        self.log(format!(
+                            "ring 2 cannot step back below the end of the structure ({r:?})"
+                        ))?;
+                        self.hold("top")?;
+                        return Ok(match r {
+                            Refusal::Singular => StopReason::Singular,
+                            Refusal::JointLimit => StopReason::JointLimit,
+                            _ => StopReason::StrokeLimit,
+                        });
+                    }
                     Plan::Refuse(r) => {
                         if r == Refusal::Singular {
                             self.singular += 1;
@@ -552,7 +624,9 @@ impl Run<'_, '_> {
                         }
                     }
                 };
-                if step.correction.method != CorrectionMethod::ThreePoints {
+                if step.correction.method != CorrectionMethod::ThreePoints
+                    && !(top_found && no_echo(&echoes))
+                {
                     self.fallbacks += 1;
                     self.log(format!(
                         "ring {}: correction by {:?} (echoes lost)",
@@ -560,7 +634,7 @@ impl Run<'_, '_> {
                         step.correction.method
                     ))?;
                 }
-                if echoes.iter().all(|e| e.range().is_none()) {
+                if no_echo(&echoes) && !top_found {
                     blind += 1;
                     if blind >= BLIND_STEPS {
                         self.log(format!(
@@ -591,6 +665,12 @@ impl Run<'_, '_> {
                 let encoders = f.encoders.expect("checked by sample");
                 let planned_from = std::mem::replace(&mut plan_encoders, encoders);
                 estimate = self.estimate(planner, &encoders, &mut fk_in_a_row)?;
+                // The clamped ring has not moved: the moving one is where the estimate puts
+                // it relative to it.
+                match moving {
+                    Ring::Two => self.world[1] = self.world[0] * estimate,
+                    Ring::One => self.world[0] = self.world[1] * estimate.inverse(),
+                }
                 self.link.send(&ToRobot::Report(StepReport {
                     semicycle,
                     step: steps,
@@ -609,7 +689,7 @@ impl Run<'_, '_> {
                         predicted: Some(WirePose::from(&step.predicted)),
                         turn_rad: Some(turn),
                     }),
-                    phase: Some(phase.as_str().into()),
+                    phase: Some(step_phase.as_str().into()),
                     singularity: Some(SingularityReport {
                         legs_condition: step.measures.legs_condition,
                         phi_q_condition: Some(step.measures.phi_q_condition)
@@ -628,13 +708,22 @@ impl Run<'_, '_> {
                 if fk_in_a_row >= FK_FAILURES_IN_A_ROW {
                     return Ok(StopReason::FkFailure);
                 }
-                if step.recovery.is_some() {
-                    // Plan again from the new readings (top and bottom still end the phase).
-                    if phase == Phase::Up && moving == Ring::Two && self.top {
+                if top_found {
+                    retreat -= 1;
+                    if retreat == 0 {
                         finished_phase = true;
                         break;
                     }
-                    if phase == Phase::Down && moving == Ring::One && self.bottom {
+                    continue;
+                }
+                // The foot, from dead reckoning: ring 1 back at (or below) its height at the
+                // start along its axis there.
+                let at_foot = phase == Phase::Down
+                    && moving == Ring::One
+                    && self.world[0].translation.vector.z <= 0.0;
+                if step.recovery.is_some() {
+                    // Plan again from the new readings (the foot still ends the phase).
+                    if at_foot {
                         finished_phase = true;
                         break;
                     }
@@ -644,11 +733,7 @@ impl Run<'_, '_> {
                     self.turned[ring_index(moving)] += turn;
                     break;
                 }
-                if phase == Phase::Up && moving == Ring::Two && self.top {
-                    finished_phase = true;
-                    break;
-                }
-                if phase == Phase::Down && moving == Ring::One && self.bottom {
+                if at_foot {
                     finished_phase = true;
                     break;
                 }
@@ -724,6 +809,11 @@ impl Run<'_, '_> {
             }
         }
     }
+}
+
+/// No ranger of the ring has an echo.
+fn no_echo(echoes: &[Echo; 3]) -> bool {
+    echoes.iter().all(|e| e.range().is_none())
 }
 
 fn ring_index(r: Ring) -> usize {

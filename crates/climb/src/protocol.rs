@@ -115,6 +115,11 @@ pub struct RobotSpec {
     pub ranger_mount_radius: f64,
     /// Ranger azimuths in the ring frame, degrees.
     pub ranger_azimuths_deg: [f64; 3],
+    /// Probability that a ranger returns no echo at random (its dropout rate), which sets
+    /// how many readings without any echo the controller takes as the end of the
+    /// structure ([`crate::controller::top_readings`]); absent: 0.02, the built-in rangers'.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ranger_lost_echo_probability: Option<f64>,
     /// Largest actuator speed, m/s.
     pub max_velocity: f64,
     /// Largest actuator acceleration, m/s².
@@ -565,6 +570,7 @@ impl RobotSpec {
             joint_limits_deg: [joints.universal_deg, joints.spherical_deg],
             ranger_mount_radius: rangers.mount_radius,
             ranger_azimuths_deg: rangers.azimuths_deg,
+            ranger_lost_echo_probability: Some(rangers.lost_echo_probability),
             max_velocity: drive.max_velocity,
             max_acceleration: drive.max_acceleration,
             control_rate_hz: drive.control_rate_hz,
@@ -644,7 +650,15 @@ impl Hello {
             min_range: 0.0,
             max_range: f64::MAX,
             beam_half_angle_deg: 0.0,
-            lost_echo_probability: 0.0,
+            lost_echo_probability: match r.ranger_lost_echo_probability {
+                None => crate::Robot::builtin().rangers.lost_echo_probability,
+                Some(p) if (0.0..=1.0).contains(&p) => p,
+                Some(p) => {
+                    return Err(format!(
+                        "hello.robot.ranger_lost_echo_probability = {p} must be in [0, 1]"
+                    ))
+                }
+            },
         };
         let drive = Drive {
             max_velocity: r.max_velocity,

@@ -229,9 +229,6 @@ impl<'a> SimRobot<'a> {
                 let mut f = self.frame(s.seq);
                 f.ranges = ranges;
                 f.encoders = encoders;
-                // The end-of-travel signals come with the readings.
-                f.top = self.sim.arc(Ring::Two) >= self.top;
-                f.bottom = self.sim.arc(Ring::One) <= self.sim.start_s[0];
                 Some(f)
             }
             ToRobot::Report(r) => {

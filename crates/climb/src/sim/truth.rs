@@ -190,7 +190,8 @@ impl<'a> Sim<'a> {
         let p = self
             .s
             .project(&self.world[i].translation.vector, self.hint[i]);
-        p.radius >= self.robot.ring.clamp_min_radius
+        // Nothing to clamp past the structure's end (the pads act in the ring's plane).
+        p.radius >= self.robot.ring.clamp_min_radius && p.u <= self.s.centerline().param_end()
     }
 
     pub(super) fn arc(&self, r: Ring) -> f64 {

@@ -32,6 +32,8 @@ pub struct Structure {
     radius: RadiusProfile,
     bark: Bark,
     length: f64,
+    /// Centreline parameter of the last point.
+    end: f64,
     lipschitz: f64,
 }
 
@@ -90,6 +92,7 @@ impl Structure {
             radius,
             bark,
             length,
+            end,
             lipschitz: 1.0 + slope + bark.slope_bound(),
         })
     }
@@ -210,6 +213,10 @@ impl Structure {
     /// Distance along the unit ray `origin + t dir` to the first surface point, if one lies
     /// within `max_range`; `None` if the ray starts inside the structure or misses it.
     ///
+    /// The structure ends at its last point: a ray whose surface point lies beyond it (its
+    /// nearest axis point past the end of the centreline) passes over the top and misses.
+    /// Below the first point the tube goes on (into the ground).
+    ///
     /// Sphere tracing on [`Structure::gap`] (steps divided by the gap's Lipschitz bound, so
     /// they never overshoot), finished by secant steps to 1e-10 m.
     pub fn ray_cast(
@@ -229,7 +236,7 @@ impl Structure {
         let mut prev: Option<(f64, f64)> = None;
         for _ in 0..400 {
             if f < 1e-10 {
-                return Some(t);
+                return (u <= self.end).then_some(t);
             }
             let next = match prev {
                 // Secant from the same side once close: superlinear, and the sphere-tracing
@@ -263,7 +270,7 @@ impl Structure {
                         break;
                     }
                 }
-                return Some(0.5 * (lo + hi));
+                return (u <= self.end).then_some(0.5 * (lo + hi));
             }
             f = g;
         }
