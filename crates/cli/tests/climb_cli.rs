@@ -71,17 +71,22 @@ fn pipe_climb_writes_every_file_and_the_contract_keys() {
         Some("time_s,clamp1,clamp2,l1,l2,l3,l4,l5,l6,phase")
     );
     // Every command is within the built-in robot's stroke [0.45, 0.85] m, with at least one
-    // ring clamped at all times; the pipe is only climbed.
+    // ring clamped at all times; the pipe is only climbed, to where the rangers find its
+    // end and the upper ring steps back (phase `top`).
     let mut n = 0;
+    let mut phases = Vec::new();
     for line in lines {
         let (numbers, phase) = line.rsplit_once(',').unwrap();
-        assert_eq!(phase, "climb", "{line}");
+        if phases.last() != Some(&phase.to_string()) {
+            phases.push(phase.to_string());
+        }
         let f: Vec<f64> = numbers.split(',').map(|x| x.parse().unwrap()).collect();
         assert_eq!(f.len(), 9);
         assert!(f[1] + f[2] >= 1.0, "no ring clamped: {line}");
         assert!(f[3..].iter().all(|l| (0.45..=0.85).contains(l)), "{line}");
         n += 1;
     }
+    assert_eq!(phases, ["climb", "top"]);
     assert!(n > 100);
     let poses = std::fs::read_to_string(dir.path().join("poses.csv")).unwrap();
     assert!(poses.starts_with("time_s,semicycle,step,moving_ring,ring1_x"));
@@ -411,7 +416,8 @@ fn the_diameters_found_are_what_single_climbs_of_those_trunks_give() {
             );
         } else {
             let outside = climb_at(failed);
-            assert_eq!(outside["reached_top"], false, "{key}: {outside}");
+            // It fails (it may get within the top margin before it does).
+            assert_ne!(outside["stop_reason"], "reached_top", "{key}: {outside}");
             assert_eq!(outside["stop_reason"], l["binding"], "{key}");
         }
     }
@@ -722,10 +728,11 @@ fn phases_and_the_estimate_error_are_logged() {
     let (h, rows) = csv_rows(&dir.path().join("poses.csv"));
     let phase = column(&h, "phase");
     let seen: Vec<&str> = rows.iter().map(|r| r[phase].as_str()).collect();
-    // The phases in the controller's order: climb, then turn, then descend.
+    // The phases in the controller's order: climb, the steps back from the top its rangers
+    // found, then turn, then descend.
     let mut order: Vec<&str> = seen.clone();
     order.dedup();
-    assert_eq!(order, ["climb", "turn", "descend"], "{order:?}");
+    assert_eq!(order, ["climb", "top", "turn", "descend"], "{order:?}");
     // The estimate's error against the truth, recomputed from the file's own poses.
     let (moving, err) = (column(&h, "moving_ring"), column(&h, "estimate_error_m"));
     for r in &rows {
@@ -769,7 +776,7 @@ fn phases_and_the_estimate_error_are_logged() {
     let p = column(&h, "phase");
     let mut order: Vec<&str> = cmds.iter().map(|r| r[p].as_str()).collect();
     order.dedup();
-    assert_eq!(order, ["climb", "turn", "descend"]);
+    assert_eq!(order, ["climb", "top", "turn", "descend"]);
     // The figures of the seed's Fig. 4 and Fig. 6, and the phases named on the time plots.
     for (file, needle) in [
         ("sensing.svg", "fitted circle"),

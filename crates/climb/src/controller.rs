@@ -42,10 +42,11 @@ pub const MAX_STEPS_PER_SEMICYCLE: usize = 2_000;
 /// Consecutive semicycles made of recovery steps alone (no step of the algorithm) after
 /// which the climb stops: the recovery is not getting anywhere.
 pub const RECOVERY_SEMICYCLES: usize = 3;
-/// Steps down after the top is found: the first brings the upper ring back to about where
-/// its rangers last saw the structure (up to one step Δ below its end), the second leaves
-/// about a whole step of structure above the ring's plane, more than half the ring's
-/// thickness for its pads (the built-in ring: 30 mm against Δ = 50 mm).
+/// Steps down after the top is found (phase [`Phase::Top`]): the first brings the upper ring
+/// back to about where its rangers last saw the structure (up to one step Δ below its end),
+/// the second, when the stroke allows it, leaves about a whole step of structure above the
+/// ring's plane, more than half the ring's thickness for its pads (the built-in ring: 30 mm
+/// against Δ = 50 mm).
 pub const TOP_RETREAT_STEPS: usize = 2;
 /// Chance, per check, that random dropouts alone pass for the end of the structure.
 pub const TOP_FALSE_ALARM: f64 = 1e-9;
@@ -114,15 +115,18 @@ pub enum Phase {
     Turn,
     /// Descending.
     Down,
+    /// Stepping back down after the top was found ([`TOP_RETREAT_STEPS`]).
+    Top,
 }
 
 impl Phase {
-    /// The phase's name in the files and on the wire: `climb`, `turn` or `descend`.
+    /// The phase's name in the files and on the wire: `climb`, `turn`, `descend` or `top`.
     pub fn as_str(self) -> &'static str {
         match self {
             Phase::Up => "climb",
             Phase::Turn => "turn",
             Phase::Down => "descend",
+            Phase::Top => "top",
         }
     }
 
@@ -134,17 +138,18 @@ impl Phase {
     /// assert_eq!(Phase::parse(Phase::Turn.as_str()), Some(Phase::Turn));
     /// ```
     pub fn parse(s: &str) -> Option<Phase> {
-        [Phase::Up, Phase::Turn, Phase::Down]
+        [Phase::Up, Phase::Turn, Phase::Down, Phase::Top]
             .into_iter()
             .find(|p| p.as_str() == s)
     }
 
-    /// The sign of the step along the structure: +1 climbing, −1 descending, 0 turning.
+    /// The sign of the step along the structure: +1 climbing, −1 descending (and stepping
+    /// back from the top), 0 turning.
     pub fn direction(self) -> f64 {
         match self {
             Phase::Up => 1.0,
             Phase::Turn => 0.0,
-            Phase::Down => -1.0,
+            Phase::Down | Phase::Top => -1.0,
         }
     }
 }
@@ -561,7 +566,7 @@ impl Run<'_, '_> {
                         retreat = TOP_RETREAT_STEPS;
                     }
                 }
-                let step_phase = if top_found { Phase::Down } else { phase };
+                let step_phase = if top_found { Phase::Top } else { phase };
                 let turn = if step_phase == Phase::Turn {
                     let left = turn_total - self.turned[ring_index(moving)];
                     left.signum() * left.abs().min(turn_step)
@@ -570,6 +575,14 @@ impl Run<'_, '_> {
                 };
                 let step = match planner.plan(&estimate, &echoes, step_phase.direction(), turn) {
                     Plan::Step(s) => s,
+                    Plan::Refuse(r) if top_found && retreat < TOP_RETREAT_STEPS => {
+                        // Back where the rangers last saw the structure: clamp here.
+                        self.log(format!(
+                            "ring 2: no further step down fits ({r:?}); it stays where its rangers last saw the structure"
+                        ))?;
+                        finished_phase = true;
+                        break;
+                    }
                     Plan::Refuse(r) if top_found => {
                         self.log(format!(
                             "ring 2 cannot step back below the end of the structure ({r:?})"
@@ -803,7 +816,8 @@ impl Run<'_, '_> {
                         self.log("descending".into())?;
                         phase = Phase::Down;
                     }
-                    Phase::Up | Phase::Turn => return Ok(StopReason::ReachedTop),
+                    // (The mission's phase is never `Top`: only its steps are.)
+                    Phase::Up | Phase::Turn | Phase::Top => return Ok(StopReason::ReachedTop),
                     Phase::Down => return Ok(StopReason::ReachedBottom),
                 }
             }

@@ -386,6 +386,7 @@ fn phase_color(p: Phase) -> RGBColor {
         Phase::Up => RGBColor(44, 160, 44),
         Phase::Turn => RGBColor(255, 127, 14),
         Phase::Down => RGBColor(148, 103, 189),
+        Phase::Top => RGBColor(214, 39, 40),
     }
 }
 
@@ -422,7 +423,7 @@ fn phase_bands(
 ) -> CliResult {
     let x = chart.x_range();
     let width = (x.end - x.start).max(1e-12);
-    let mut named = [false; 3];
+    let mut named = [false; 4];
     for (i, &(a, b, phase)) in spans.iter().enumerate() {
         // The last phase lasts to the end of the run (the clamp swap after its last step).
         let b = if i + 1 == spans.len() { x.end } else { b };
@@ -435,6 +436,7 @@ fn phase_bands(
             Phase::Up => 0,
             Phase::Turn => 1,
             Phase::Down => 2,
+            Phase::Top => 3,
         };
         let band = chart
             .draw_series(std::iter::once(Rectangle::new(
@@ -479,7 +481,7 @@ fn phase_marks(
     run: &ClimbRun,
     point: impl Fn(&PoseRow) -> (f64, f64),
 ) -> CliResult {
-    for phase in [Phase::Turn, Phase::Down] {
+    for phase in [Phase::Turn, Phase::Down, Phase::Top] {
         let color = phase_color(phase);
         let pts: Vec<(f64, f64)> = run
             .poses
