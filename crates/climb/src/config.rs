@@ -118,8 +118,12 @@ pub struct ClimbConfig {
     pub predictor: Predictor,
     /// Which forward kinematics the planner uses.
     pub fk: FkMethod,
-    /// The climb ends when the upper ring is this close to the structure's top, m.
+    /// The simulator counts the top as reached (`reached_top`) when the upper ring came
+    /// this close to the structure's end, m. The controller does not know it: it finds the
+    /// end with its rangers ([`crate::controller`]).
     pub top_margin: f64,
+    /// How the simulated robot is installed on the structure (the controller is not told).
+    pub installation: Installation,
     /// A planned pose whose dimensionless Jacobian condition number exceeds this counts as
     /// a singular configuration and is not executed.
     pub max_condition: f64,
@@ -161,6 +165,7 @@ impl Default for ClimbConfig {
             predictor: Predictor::Axis,
             fk: FkMethod::Newton,
             top_margin: 0.3,
+            installation: Installation::default(),
             max_condition: stewart_kinematics::DEFAULT_SINGULAR_CONDITION,
             singularity: Singularity::Legs,
             max_phi_q_condition: stewart_multibody::cpr::SINGULAR_CONDITION,
@@ -202,6 +207,7 @@ impl ClimbConfig {
             }
         }
         in_range("climb.top_margin", self.top_margin, 0.0, 100.0)?;
+        self.installation.validate()?;
         in_range("climb.max_condition", self.max_condition, 1.0, 1e12)?;
         in_range(
             "climb.max_phi_q_condition",
@@ -213,6 +219,51 @@ impl ClimbConfig {
         in_range("climb.turn_step_deg", self.turn_step_deg, 0.1, 45.0)?;
         in_range("climb.clearance_step", self.clearance_step, 1e-4, 0.5)?;
         Ok(())
+    }
+}
+
+/// How the rings sit on the structure when the robot is installed, each in the frame on the
+/// structure's axis at its height (`z` along the axis, `x` the world `x` made square to it):
+/// off the axis by `offset_m` and tilted by `tilt_deg` about the frame's `x` then `y` axis.
+/// The legs take the lengths that join the two rings so placed. Zero (the default): both
+/// rings centred and square, the robot's nominal installation, which is all the controller
+/// is told (its first forward-kinematics guess).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Installation {
+    /// `[x, y]` offsets of rings 1 and 2 from the axis, m.
+    pub offset_m: [[f64; 2]; 2],
+    /// `[about x, about y]` tilts of rings 1 and 2, degrees.
+    pub tilt_deg: [[f64; 2]; 2],
+}
+
+impl Installation {
+    /// Checks the offsets (within 0.2 m) and tilts (within 20°).
+    pub fn validate(&self) -> Result<(), ClimbError> {
+        const OFFSETS: [&str; 2] = ["climb.ring1_offset_m", "climb.ring2_offset_m"];
+        const TILTS: [&str; 2] = ["climb.ring1_tilt_deg", "climb.ring2_tilt_deg"];
+        for r in 0..2 {
+            for v in self.offset_m[r] {
+                in_range(OFFSETS[r], v, -0.2, 0.2)?;
+            }
+            for v in self.tilt_deg[r] {
+                in_range(TILTS[r], v, -20.0, 20.0)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Ring `r`'s (0: ring 1) placement in the frame on the axis.
+    pub fn placement(&self, r: usize) -> nalgebra::Isometry3<f64> {
+        let [x, y] = self.offset_m[r];
+        let [a, b] = self.tilt_deg[r];
+        nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(x, y, 0.0),
+            nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::x_axis(), a.to_radians())
+                * nalgebra::UnitQuaternion::from_axis_angle(
+                    &nalgebra::Vector3::y_axis(),
+                    b.to_radians(),
+                ),
+        )
     }
 }
 

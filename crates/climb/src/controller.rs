@@ -365,6 +365,17 @@ impl Run<'_, '_> {
         Ok(())
     }
 
+    /// Closes `ring`'s clamp; `false` (and no hold) when it does not close.
+    fn try_clamp(&mut self, ring: Ring) -> Result<bool, Halt> {
+        let seq = self.next_seq();
+        let f = self.request(ToRobot::Clamp(Clamp {
+            seq,
+            ring: RingId(ring),
+            close: true,
+        }))?;
+        Ok(f.clamps[ring_index(ring)])
+    }
+
     fn setpoint(&mut self, t: f64, lengths: [f64; 6], last: bool) -> Result<Frame, Halt> {
         let seq = self.next_seq();
         self.request(ToRobot::Setpoint(Setpoint {
@@ -537,222 +548,247 @@ impl Run<'_, '_> {
             let mut finished_phase = false;
             // Steps down still to make after the top was found.
             let mut retreat = 0;
-            while steps < MAX_STEPS_PER_SEMICYCLE {
-                let f = self.sample(Some(moving), false)?;
-                let mut echoes = Self::echoes(&f);
-                // The top, from the rangers alone: the upper ring has stepped up and none of
-                // its three rangers finds the structure in `top_readings` readings in a row
-                // (too many for random dropouts). The structure ends below the ring's
-                // plane: step back down ([`TOP_RETREAT_STEPS`]).
-                let mut top_found = retreat > 0;
-                if let Some(n) = top_readings
-                    .filter(|_| !top_found && phase == Phase::Up && moving == Ring::Two)
-                    .filter(|_| steps > 0 && no_echo(&echoes))
-                {
-                    let mut k = 1;
-                    while k < n {
-                        let f = self.sample(Some(moving), false)?;
-                        echoes = Self::echoes(&f);
-                        if !no_echo(&echoes) {
-                            break;
-                        }
-                        k += 1;
-                    }
-                    if k == n {
-                        self.log(format!(
-                            "top: no ranger of ring 2 finds the structure in {n} readings; the structure ends below the ring (step {steps} of semicycle {semicycle}); stepping back down"
-                        ))?;
-                        top_found = true;
-                        retreat = TOP_RETREAT_STEPS;
-                    }
-                }
-                let step_phase = if top_found { Phase::Top } else { phase };
-                let turn = if step_phase == Phase::Turn {
-                    let left = turn_total - self.turned[ring_index(moving)];
-                    left.signum() * left.abs().min(turn_step)
-                } else {
-                    0.0
-                };
-                let step = match planner.plan(&estimate, &echoes, step_phase.direction(), turn) {
-                    Plan::Step(s) => s,
-                    Plan::Refuse(r) if top_found && retreat < TOP_RETREAT_STEPS => {
-                        // Back where the rangers last saw the structure: clamp here.
-                        self.log(format!(
-                            "ring 2: no further step down fits ({r:?}); it stays where its rangers last saw the structure"
-                        ))?;
-                        finished_phase = true;
-                        break;
-                    }
-                    Plan::Refuse(r) if top_found => {
-                        self.log(format!(
-                            "ring 2 cannot step back below the end of the structure ({r:?})"
-                        ))?;
-                        self.hold("top")?;
-                        return Ok(match r {
-                            Refusal::Singular => StopReason::Singular,
-                            Refusal::JointLimit => StopReason::JointLimit,
-                            _ => StopReason::StrokeLimit,
-                        });
-                    }
-                    Plan::Refuse(r) => {
-                        if r == Refusal::Singular {
-                            self.singular += 1;
-                        }
-                        refusal = Some(r);
-                        if !cfg.recovery || normal_steps > 0 {
-                            break;
-                        }
-                        // No step of the algorithm fits in this semicycle: recovery.
-                        if ladder.is_empty() {
-                            ladder = Recovery::ladder(cfg.step.max());
-                        }
-                        let mut found = None;
-                        while next_action < ladder.len() {
-                            let action = ladder[next_action];
-                            next_action += 1;
-                            if let Plan::Step(s) =
-                                planner.recover(&estimate, &echoes, direction, action)
-                            {
-                                found = Some(s);
+            let mut clamp_checked = false;
+            loop {
+                while steps < MAX_STEPS_PER_SEMICYCLE {
+                    let f = self.sample(Some(moving), false)?;
+                    let mut echoes = Self::echoes(&f);
+                    // The top, from the rangers alone: the upper ring has stepped up and none of
+                    // its three rangers finds the structure in `top_readings` readings in a row
+                    // (too many for random dropouts). The structure ends below the ring's
+                    // plane: step back down ([`TOP_RETREAT_STEPS`]).
+                    let mut top_found = retreat > 0;
+                    if let Some(n) = top_readings
+                        .filter(|_| !top_found && phase == Phase::Up && moving == Ring::Two)
+                        .filter(|_| steps > 0 && no_echo(&echoes))
+                    {
+                        let mut k = 1;
+                        while k < n {
+                            let f = self.sample(Some(moving), false)?;
+                            echoes = Self::echoes(&f);
+                            if !no_echo(&echoes) {
                                 break;
                             }
+                            k += 1;
                         }
-                        match found {
-                            Some(s) => {
-                                self.recoveries += 1;
-                                self.log(format!(
-                                    "ring {}: recover ({r:?}): {}{}",
-                                    moving.number(),
-                                    s.recovery.map_or("", |a| a.name()),
-                                    match s.recovery {
-                                        Some(Recovery::Shorten(d)) => format!(" to Δ = {d:.4} m"),
-                                        Some(Recovery::Retract(x)) =>
-                                            format!(" {:.0} % toward mid-stroke", 100.0 * x),
-                                        _ => String::new(),
-                                    }
-                                ))?;
-                                s
-                            }
-                            None => break,
-                        }
-                    }
-                };
-                if step.correction.method != CorrectionMethod::ThreePoints
-                    && !(top_found && no_echo(&echoes))
-                {
-                    self.fallbacks += 1;
-                    self.log(format!(
-                        "ring {}: correction by {:?} (echoes lost)",
-                        moving.number(),
-                        step.correction.method
-                    ))?;
-                }
-                if no_echo(&echoes) && !top_found {
-                    blind += 1;
-                    if blind >= BLIND_STEPS {
-                        self.log(format!(
-                            "ring {}: no echo for {BLIND_STEPS} steps",
-                            moving.number()
+                        if k == n {
+                            self.log(format!(
+                            "top: no ranger of ring 2 finds the structure in {n} readings; the structure ends below the ring (step {steps} of semicycle {semicycle}); stepping back down"
                         ))?;
-                        return Ok(StopReason::LostStructure);
+                            top_found = true;
+                            retreat = TOP_RETREAT_STEPS;
+                        }
                     }
-                } else {
-                    blind = 0;
-                }
-                self.execute(&step.lengths)?;
-                if self.faults.iter().any(|x| x == "unplaceable") {
-                    self.log(format!(
+                    let step_phase = if top_found { Phase::Top } else { phase };
+                    let turn = if step_phase == Phase::Turn {
+                        let left = turn_total - self.turned[ring_index(moving)];
+                        left.signum() * left.abs().min(turn_step)
+                    } else {
+                        0.0
+                    };
+                    let step = match planner.plan(&estimate, &echoes, step_phase.direction(), turn)
+                    {
+                        Plan::Step(s) => s,
+                        Plan::Refuse(r) if top_found && retreat < TOP_RETREAT_STEPS => {
+                            // Back where the rangers last saw the structure: clamp here.
+                            self.log(format!(
+                            "ring 2: no further step down fits ({r:?}); it stays where its rangers last saw the structure"
+                        ))?;
+                            finished_phase = true;
+                            break;
+                        }
+                        Plan::Refuse(r) if top_found => {
+                            self.log(format!(
+                                "ring 2 cannot step back below the end of the structure ({r:?})"
+                            ))?;
+                            self.hold("top")?;
+                            return Ok(match r {
+                                Refusal::Singular => StopReason::Singular,
+                                Refusal::JointLimit => StopReason::JointLimit,
+                                _ => StopReason::StrokeLimit,
+                            });
+                        }
+                        Plan::Refuse(r) => {
+                            if r == Refusal::Singular {
+                                self.singular += 1;
+                            }
+                            refusal = Some(r);
+                            if !cfg.recovery || normal_steps > 0 {
+                                break;
+                            }
+                            // No step of the algorithm fits in this semicycle: recovery.
+                            if ladder.is_empty() {
+                                ladder = Recovery::ladder(cfg.step.max());
+                            }
+                            let mut found = None;
+                            while next_action < ladder.len() {
+                                let action = ladder[next_action];
+                                next_action += 1;
+                                if let Plan::Step(s) =
+                                    planner.recover(&estimate, &echoes, direction, action)
+                                {
+                                    found = Some(s);
+                                    break;
+                                }
+                            }
+                            match found {
+                                Some(s) => {
+                                    self.recoveries += 1;
+                                    self.log(format!(
+                                        "ring {}: recover ({r:?}): {}{}",
+                                        moving.number(),
+                                        s.recovery.map_or("", |a| a.name()),
+                                        match s.recovery {
+                                            Some(Recovery::Shorten(d)) =>
+                                                format!(" to Δ = {d:.4} m"),
+                                            Some(Recovery::Retract(x)) =>
+                                                format!(" {:.0} % toward mid-stroke", 100.0 * x),
+                                            _ => String::new(),
+                                        }
+                                    ))?;
+                                    s
+                                }
+                                None => break,
+                            }
+                        }
+                    };
+                    if step.correction.method != CorrectionMethod::ThreePoints
+                        && !(top_found && no_echo(&echoes))
+                    {
+                        self.fallbacks += 1;
+                        self.log(format!(
+                            "ring {}: correction by {:?} (echoes lost)",
+                            moving.number(),
+                            step.correction.method
+                        ))?;
+                    }
+                    if no_echo(&echoes) && !top_found {
+                        blind += 1;
+                        if blind >= BLIND_STEPS {
+                            self.log(format!(
+                                "ring {}: no echo for {BLIND_STEPS} steps",
+                                moving.number()
+                            ))?;
+                            return Ok(StopReason::LostStructure);
+                        }
+                    } else {
+                        blind = 0;
+                    }
+                    self.execute(&step.lengths)?;
+                    if self.faults.iter().any(|x| x == "unplaceable") {
+                        self.log(format!(
                         "ring {}: the simulator's forward kinematics failed on the achieved lengths",
                         moving.number()
                     ))?;
-                    return Ok(StopReason::FkFailure);
-                }
-                let collided = self.faults.iter().any(|x| x == "collision");
-                steps += 1;
-                if step.recovery.is_none() {
-                    normal_steps += 1;
-                    refusal = None;
-                }
-                self.max_condition = self.max_condition.max(step.condition);
-                let f = self.sample(None, true)?;
-                let encoders = f.encoders.expect("checked by sample");
-                let planned_from = std::mem::replace(&mut plan_encoders, encoders);
-                estimate = self.estimate(planner, &encoders, &mut fk_in_a_row)?;
-                // The clamped ring has not moved: the moving one is where the estimate puts
-                // it relative to it.
-                match moving {
-                    Ring::Two => self.world[1] = self.world[0] * estimate,
-                    Ring::One => self.world[0] = self.world[1] * estimate.inverse(),
-                }
-                self.link.send(&ToRobot::Report(StepReport {
-                    semicycle,
-                    step: steps,
-                    moving: RingId(moving),
-                    estimate: WirePose::from(&estimate),
-                    commanded: step.lengths,
-                    delta: step.delta,
-                    correction: correction_name(step.correction.method).into(),
-                    condition: step.condition,
-                    sensing: Some(SensingReport {
-                        d: echoes.map(|e| e.range()),
-                        clamped_d: clamped_echoes.map(|e| e.range()),
-                        deviation: [step.correction.deviation.x, step.correction.deviation.y],
-                        radius: step.correction.radius,
-                        encoders: Some(planned_from),
-                        predicted: Some(WirePose::from(&step.predicted)),
-                        turn_rad: Some(turn),
-                    }),
-                    phase: Some(step_phase.as_str().into()),
-                    singularity: Some(SingularityReport {
-                        legs_condition: step.measures.legs_condition,
-                        phi_q_condition: Some(step.measures.phi_q_condition)
-                            .filter(|c| !c.is_nan()),
-                        phi_q_det: Some(step.measures.phi_q_det).filter(|c| !c.is_nan()),
-                    }),
-                    recovery: step.recovery.map(|a| a.name().to_string()),
-                }))?;
-                if collided {
-                    self.log(format!(
-                        "ring {} or a leg touched the structure",
-                        moving.number()
-                    ))?;
-                    return Ok(StopReason::Collision);
-                }
-                if fk_in_a_row >= FK_FAILURES_IN_A_ROW {
-                    return Ok(StopReason::FkFailure);
-                }
-                if top_found {
-                    retreat -= 1;
-                    if retreat == 0 {
-                        finished_phase = true;
+                        return Ok(StopReason::FkFailure);
+                    }
+                    let collided = self.faults.iter().any(|x| x == "collision");
+                    steps += 1;
+                    if step.recovery.is_none() {
+                        normal_steps += 1;
+                        refusal = None;
+                    }
+                    self.max_condition = self.max_condition.max(step.condition);
+                    let f = self.sample(None, true)?;
+                    let encoders = f.encoders.expect("checked by sample");
+                    let planned_from = std::mem::replace(&mut plan_encoders, encoders);
+                    estimate = self.estimate(planner, &encoders, &mut fk_in_a_row)?;
+                    // The clamped ring has not moved: the moving one is where the estimate puts
+                    // it relative to it.
+                    match moving {
+                        Ring::Two => self.world[1] = self.world[0] * estimate,
+                        Ring::One => self.world[0] = self.world[1] * estimate.inverse(),
+                    }
+                    self.link.send(&ToRobot::Report(StepReport {
+                        semicycle,
+                        step: steps,
+                        moving: RingId(moving),
+                        estimate: WirePose::from(&estimate),
+                        commanded: step.lengths,
+                        delta: step.delta,
+                        correction: correction_name(step.correction.method).into(),
+                        condition: step.condition,
+                        sensing: Some(SensingReport {
+                            d: echoes.map(|e| e.range()),
+                            clamped_d: clamped_echoes.map(|e| e.range()),
+                            deviation: [step.correction.deviation.x, step.correction.deviation.y],
+                            radius: step.correction.radius,
+                            encoders: Some(planned_from),
+                            predicted: Some(WirePose::from(&step.predicted)),
+                            turn_rad: Some(turn),
+                        }),
+                        phase: Some(step_phase.as_str().into()),
+                        singularity: Some(SingularityReport {
+                            legs_condition: step.measures.legs_condition,
+                            phi_q_condition: Some(step.measures.phi_q_condition)
+                                .filter(|c| !c.is_nan()),
+                            phi_q_det: Some(step.measures.phi_q_det).filter(|c| !c.is_nan()),
+                        }),
+                        recovery: step.recovery.map(|a| a.name().to_string()),
+                    }))?;
+                    if collided {
+                        self.log(format!(
+                            "ring {} or a leg touched the structure",
+                            moving.number()
+                        ))?;
+                        return Ok(StopReason::Collision);
+                    }
+                    if fk_in_a_row >= FK_FAILURES_IN_A_ROW {
+                        return Ok(StopReason::FkFailure);
+                    }
+                    if top_found {
+                        retreat -= 1;
+                        if retreat == 0 {
+                            finished_phase = true;
+                            break;
+                        }
+                        continue;
+                    }
+                    // The foot, from dead reckoning: ring 1 back at (or below) its height at the
+                    // start along its axis there.
+                    let at_foot = phase == Phase::Down
+                        && moving == Ring::One
+                        && self.world[0].translation.vector.z <= 0.0;
+                    if step.recovery.is_some() {
+                        // Plan again from the new readings (the foot still ends the phase).
+                        if at_foot {
+                            finished_phase = true;
+                            break;
+                        }
+                        continue;
+                    }
+                    if phase == Phase::Turn {
+                        self.turned[ring_index(moving)] += turn;
                         break;
                     }
-                    continue;
-                }
-                // The foot, from dead reckoning: ring 1 back at (or below) its height at the
-                // start along its axis there.
-                let at_foot = phase == Phase::Down
-                    && moving == Ring::One
-                    && self.world[0].translation.vector.z <= 0.0;
-                if step.recovery.is_some() {
-                    // Plan again from the new readings (the foot still ends the phase).
                     if at_foot {
                         finished_phase = true;
                         break;
                     }
+                    if planner.semicycle_done(&step.lengths, step.delta, direction) {
+                        break;
+                    }
+                }
+                // The upper ring clamps where the climb left it; a clamp that does not close
+                // there (the structure ends within the rangers' cone of the ring's plane) is
+                // the top too: step back down and clamp again (a second failure stops).
+                if phase == Phase::Up
+                    && moving == Ring::Two
+                    && steps > 0
+                    && !clamp_checked
+                    && !self.try_clamp(Ring::Two)?
+                {
+                    clamp_checked = true;
+                    // Open again what did not close, so that the legs may move.
+                    self.clamp(Ring::Two, false)?;
+                    self.log(format!(
+                    "top: ring 2's clamp does not close at step {steps} of semicycle {semicycle}; stepping back down"
+                ))?;
+                    retreat = TOP_RETREAT_STEPS;
+                    finished_phase = false;
                     continue;
                 }
-                if phase == Phase::Turn {
-                    self.turned[ring_index(moving)] += turn;
-                    break;
-                }
-                if at_foot {
-                    finished_phase = true;
-                    break;
-                }
-                if planner.semicycle_done(&step.lengths, step.delta, direction) {
-                    break;
-                }
+                break;
             }
             if normal_steps == 0 && steps > 0 && !finished_phase {
                 recovery_only += 1;

@@ -247,6 +247,21 @@ fn read_climb(c: &mut Section<'_>, cfg: &mut ClimbConfig) -> Result<()> {
         cfg.fk = parse_fk(f).unwrap_or(cfg.fk);
     }
     set(c, "top_margin", &mut cfg.top_margin)?;
+    let inst = &mut cfg.installation;
+    for (r, (offset, tilt)) in [
+        ("ring1_offset_m", "ring1_tilt_deg"),
+        ("ring2_offset_m", "ring2_tilt_deg"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        if let Some(v) = c.opt_array::<2>(offset)? {
+            inst.offset_m[r] = v;
+        }
+        if let Some(v) = c.opt_array::<2>(tilt)? {
+            inst.tilt_deg[r] = v;
+        }
+    }
     set(c, "max_condition", &mut cfg.max_condition)?;
     if let Some(m) = c.opt_choice("singularity", &["legs", "phi_q"])? {
         cfg.singularity = Singularity::parse(m).unwrap_or(cfg.singularity);

@@ -96,11 +96,7 @@ impl<'a> SimRobot<'a> {
         Hello {
             protocol: PROTOCOL.into(),
             robot: RobotSpec::of(&r.geometry, &r.joints, &r.rangers, &r.drive),
-            mission: MissionSpec::of(
-                self.sim.cfg,
-                self.max_semicycles(),
-                Some(&self.sim.kinematic),
-            ),
+            mission: MissionSpec::of(self.sim.cfg, self.max_semicycles(), Some(&self.sim.nominal)),
             lengths: self.sim.commanded,
         }
     }

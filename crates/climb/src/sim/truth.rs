@@ -27,6 +27,9 @@ pub(super) struct Sim<'a> {
     pub(super) world: [Isometry3<f64>; 2],
     pub(super) hint: [f64; 2],
     pub(super) kinematic: Isometry3<f64>,
+    /// The nominal installation's kinematic pose (both rings centred and square): what the
+    /// controller is told.
+    pub(super) nominal: Isometry3<f64>,
     pub(super) actual: [f64; 6],
     pub(super) commanded: [f64; 6],
     pub(super) clamped: [bool; 2],
@@ -73,10 +76,13 @@ impl<'a> Sim<'a> {
     ) -> Result<Self, ClimbError> {
         let g = &robot.geometry;
         let limits = robot.limits()?;
-        let w1 = s.frame_at(0.0);
         let h0 = g.home_pose().translation.vector.z;
         let u2 = s.param_at(h0);
-        let w2 = s.frame_at(u2);
+        let (c1, c2) = (s.frame_at(0.0), s.frame_at(u2));
+        // The nominal installation (both rings centred and square), and the actual one.
+        let nominal = c1.inverse() * c2;
+        let w1 = c1 * cfg.installation.placement(0);
+        let w2 = c2 * cfg.installation.placement(1);
         let kinematic = w1.inverse() * w2;
         let lengths = leg_lengths(g, &kinematic);
         if !lengths.iter().all(|&l| limits.contains(l)) {
@@ -104,6 +110,7 @@ impl<'a> Sim<'a> {
             world: [w1, w2],
             hint: [0.0, u2],
             kinematic,
+            nominal,
             actual: lengths,
             commanded: lengths,
             clamped: [true, true],
