@@ -790,3 +790,57 @@ fn phases_and_the_estimate_error_are_logged() {
         assert!(svg.contains(needle), "{file}: {needle}");
     }
 }
+
+#[test]
+fn an_installation_off_the_axis_is_corrected_and_bad_ones_are_refused() {
+    let base = "name = \"pipe-off-axis\"\n[structure]\nkind = \"straight\"\nlength = 2.0\nradius = 0.2\n[climb]\n";
+    let good = toml_file(&format!(
+        "{base}ring1_offset_m = [0.03, 0.0]\nring1_tilt_deg = [0.0, 5.0]\nring2_offset_m = [0.0, -0.025]\nring2_tilt_deg = [-4.0, 0.0]\n"
+    ));
+    let dir = climb_into(&["--scenario", good.path().to_str().unwrap()]);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(v["stop_reason"], "reached_top", "{v}");
+    // The first ring-2 step starts 25 mm off the axis (the truth) and its correction
+    // centres it: the logged centring errors after the first cycle are noise-sized.
+    let (h, rows) = csv_rows(&dir.path().join("poses.csv"));
+    let (semicycle, err) = (column(&h, "semicycle"), column(&h, "centering_error_m"));
+    let after: f64 = rows
+        .iter()
+        .filter(|r| r[semicycle].parse::<usize>().unwrap() > 2)
+        .map(|r| r[err].parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    assert!(after < 0.012, "{after}");
+    // The replay needs no knowledge of the installation either.
+    stewart()
+        .args(["climb", "replay"])
+        .arg(dir.path())
+        .args(["--scenario", good.path().to_str().unwrap()])
+        .assert()
+        .success();
+    for (key, value, needle) in [
+        (
+            "ring1_offset_m",
+            "[0.5, 0.0]",
+            "climb.ring1_offset_m = 0.5 must be in [-0.2, 0.2]",
+        ),
+        (
+            "ring2_tilt_deg",
+            "[0.0, -25.0]",
+            "climb.ring2_tilt_deg = -25 must be in [-20, 20]",
+        ),
+        (
+            "ring2_offset_m",
+            "[0.01]",
+            "climb.ring2_offset_m has 1 entries, expected 2",
+        ),
+    ] {
+        let bad = toml_file(&format!("{base}{key} = {value}\n"));
+        one_line_error(
+            stewart().args(["climb", "--scenario"]).arg(bad.path()),
+            2,
+            needle,
+        );
+    }
+}
