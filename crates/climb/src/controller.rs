@@ -62,7 +62,7 @@ pub const TOP_FALSE_ALARM: f64 = 1e-9;
 /// assert_eq!(top_readings(1.0), None);
 /// ```
 pub fn top_readings(p: f64) -> Option<usize> {
-    if !(p < 0.9) {
+    if p.is_nan() || p >= 0.9 {
         return None;
     }
     if p <= 0.0 {
