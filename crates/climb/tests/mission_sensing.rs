@@ -102,10 +102,13 @@ fn random_installation(rng: &mut ChaCha8Rng, offset: f64, tilt: f64) -> Installa
     for r in 0..2 {
         let (rho, a) = (
             offset * rng.random::<f64>().sqrt(),
-            rng.random::<f64>() * 6.283,
+            rng.random::<f64>() * std::f64::consts::TAU,
         );
         inst.offset_m[r] = [rho * a.cos(), rho * a.sin()];
-        let (t, b) = (tilt * rng.random::<f64>(), rng.random::<f64>() * 6.283);
+        let (t, b) = (
+            tilt * rng.random::<f64>(),
+            rng.random::<f64>() * std::f64::consts::TAU,
+        );
         inst.tilt_deg[r] = [t * b.cos(), t * b.sin()];
     }
     inst
