@@ -38,6 +38,47 @@ fn bench(c: &mut Criterion) {
             stewart_climb::sensor::true_range(&palm, black_box(&ring), &robot.rangers, 1, 0.6, hint)
         })
     });
+    // The controller's own work for one step (seed steps 1–5): forward kinematics of the
+    // encoder lengths, the correction (eq. 5), the prediction, the inverse kinematics and
+    // the singularity, stroke and joint checks along the move; a 0.20 m pipe, ring 2 free,
+    // readings of a ring 3 mm off the axis. `planner_step` is the default (the legs'
+    // test; what `stewart climb serve` runs, the φ_q condition being left to the log),
+    // `planner_step_phi_q` step 5 with the paper's `φ_q` along the move.
+    let pipe = Structure::straight(6.0, 0.2).unwrap();
+    for (name, singularity) in [
+        ("planner_step", stewart_climb::config::Singularity::Legs),
+        (
+            "planner_step_phi_q",
+            stewart_climb::config::Singularity::PhiQ,
+        ),
+    ] {
+        let cfg = ClimbConfig {
+            singularity,
+            ..ClimbConfig::default()
+        };
+        let sim = stewart_climb::SimRobot::install(&pipe, &robot, &cfg).unwrap();
+        let setup = sim.hello().setup().unwrap();
+        let encoders = sim.lengths();
+        use stewart_climb::sensor::Echo;
+        let clamped = [Echo::Range(0.16); 3];
+        let moving = [Echo::Range(0.163), Echo::Range(0.1585), Echo::Range(0.1585)];
+        let mut planner = stewart_climb::planner::Planner::new(
+            &setup.geometry,
+            setup.limits,
+            setup.joints,
+            &setup.rangers,
+            &setup.config,
+            setup.start,
+        )
+        .unwrap();
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                planner.begin_semicycle(stewart_climb::rings::Ring::Two, &clamped);
+                let estimate = planner.estimate(black_box(&encoders)).unwrap();
+                black_box(planner.plan(&estimate, black_box(&moving), 1.0, 0.0))
+            })
+        });
+    }
     let (p1, p2, p3) = (
         Vector2::new(0.0, 0.2),
         Vector2::new(-0.17, -0.1),

@@ -125,8 +125,9 @@ pub struct MoveMeasures {
     /// Largest dimensionless condition number of the leg Jacobian.
     pub legs_condition: f64,
     /// Largest scaled condition number of `φ_q` (seed eq. 4,
-    /// [`stewart_multibody::cpr::SingularityMeasure::scaled_condition_number`]); NaN when
-    /// not computed (the robot cannot be modelled in the constraint formulation).
+    /// [`stewart_multibody::cpr::SingularityMeasure::scaled_condition_number`]) along the
+    /// move, computed only when it is the test ([`Singularity::PhiQ`]); NaN otherwise (see
+    /// [`phi_q_condition_at`] for the value at one pose).
     pub phi_q_condition: f64,
     /// `det φ_q` of smallest magnitude (with its sign); NaN when not computed.
     pub phi_q_det: f64,
@@ -173,13 +174,29 @@ impl MoveMeasures {
 /// samples can step over it, the 1 mm samples of the second pass cannot.
 pub const REFINE_FRACTION: f64 = 0.25;
 
+/// The scaled condition number of `φ_q` (seed eq. 4) at the kinematic pose `kinematic`
+/// (ring 2 in ring 1): infinite where the constraint model cannot place the bodies.
+///
+/// ```
+/// use stewart_climb::planner::phi_q_condition_at;
+/// use stewart_kinematics::{builtin_cpr, fk::ConstraintFk};
+/// let g = builtin_cpr();
+/// let c = phi_q_condition_at(&ConstraintFk::new(&g).unwrap(), &g.home_pose());
+/// assert!(c > 1.0 && c < 1e3);
+/// ```
+pub fn phi_q_condition_at(model: &fk::ConstraintFk, kinematic: &Isometry3<f64>) -> f64 {
+    let m = model.model();
+    m.initial_q(kinematic)
+        .map_or(f64::INFINITY, |q| m.scaled_condition_number(&q))
+}
+
 /// The measures of the move from the pose `from` (whose leg lengths the legs hold) to the
 /// pose `to` with lengths `to_lengths`, sampled every `step` of the longest leg's travel
 /// (at least once, at `to`). `model`: the constraint formulation for the `φ_q` measures
 /// (`None`: only the legs'). `test`: the measure step 5 tests and its threshold; the `φ_q`
 /// condition number (an SVD of a 49×49 matrix) is evaluated at every sample when it is the
-/// test, else at `to` only (`det φ_q` and the legs' measures are always taken at every
-/// sample: microseconds). When the tested measure exceeds [`REFINE_FRACTION`] of its
+/// test, else not at all ([`phi_q_condition_at`] gives it at one pose); `det φ_q` and the
+/// legs' measures are always taken at every sample (microseconds). When the tested measure exceeds [`REFINE_FRACTION`] of its
 /// threshold anywhere, the move is sampled again every `step / 10`.
 ///
 /// ```
@@ -240,20 +257,19 @@ fn sample_move(
                 .map_or(0.0, |q| m.model().determinant(&q))
         })
     };
-    let cond_at = |p: &Isometry3<f64>| -> f64 {
-        model.map_or(f64::NAN, |m| {
-            m.model()
-                .initial_q(p)
-                .map_or(f64::INFINITY, |q| m.model().scaled_condition_number(&q))
-        })
-    };
+    let cond_at =
+        |p: &Isometry3<f64>| -> f64 { model.map_or(f64::NAN, |m| phi_q_condition_at(m, p)) };
     let opts = fk::NewtonOptions {
         tolerance: 1e-10,
         max_iterations: 30,
     };
     let mut m = MoveMeasures {
         legs_condition: 0.0,
-        phi_q_condition: if model.is_some() { 0.0 } else { f64::NAN },
+        phi_q_condition: if model.is_some() && phi_q_everywhere {
+            0.0
+        } else {
+            f64::NAN
+        },
         phi_q_det: f64::NAN,
         det_sign_change: false,
         legs_det_sign_change: false,
@@ -298,7 +314,7 @@ fn sample_move(
             if m.phi_q_det.is_nan() || det.abs() < m.phi_q_det.abs() {
                 m.phi_q_det = det;
             }
-            if phi_q_everywhere || j == n {
+            if phi_q_everywhere {
                 let c = cond_at(&pose);
                 m.phi_q_condition = if c.is_nan() {
                     f64::INFINITY
@@ -545,9 +561,10 @@ impl<'a> Planner<'a> {
         }
         let condition = conditioning(self.g, &kinematic).condition_number;
         let measure = self.cfg.singularity;
-        // The φ_q condition number costs an SVD of a 49×49 matrix: along the whole move
-        // when it is the test, at the planned pose only when it is logged alone.
-        // With the legs' test, φ_q is only logged: left out when nothing is recorded.
+        // The φ_q condition number costs an SVD of a 49×49 matrix (about 150 µs): along
+        // the whole move when it is the test, never here with the legs' test, where it is
+        // only logged (the log computes it at the planned pose, `phi_q_condition_at`).
+        // The determinant (a few µs) is followed along the move when recording.
         let model = match measure {
             Singularity::Legs if !self.cfg.record => None,
             _ => self.phi_q.as_ref(),

@@ -162,9 +162,10 @@ pub struct MissionSpec {
     /// `true`).
     #[serde(default = "default_true", skip_serializing_if = "is_true")]
     pub recovery: bool,
-    /// The robot keeps the per-step log: the controller then also computes what is only
-    /// logged (with `singularity = "legs"`, the `φ_q` condition number at the planned pose,
-    /// an SVD of a 49×49 matrix per step). Left out: `false`.
+    /// The robot keeps the per-step log: the controller then also follows `det φ_q` along
+    /// each move for it (a few µs per sample); the `φ_q` condition number, when it is not
+    /// step 5's test, is left to the log
+    /// ([`phi_q_condition_at`](crate::planner::phi_q_condition_at)). Left out: `false`.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub record: bool,
     /// Turn at the top, degrees.

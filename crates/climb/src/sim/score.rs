@@ -117,7 +117,18 @@ impl Sim<'_> {
                     .and_then(|p| p.to_isometry()),
                 turn: sensing.and_then(|x| x.turn_rad),
                 legs_condition: report.singularity.map_or(f64::NAN, |x| x.legs_condition),
-                phi_q_condition: report.singularity.and_then(|x| x.phi_q_condition),
+                // The controller sends it when it is its test; otherwise the log computes
+                // it at the planned pose (ring 2 in ring 1, from the predicted free ring).
+                phi_q_condition: report
+                    .singularity
+                    .and_then(|x| x.phi_q_condition)
+                    .or_else(|| {
+                        let predicted = sensing?.predicted?.to_isometry()?;
+                        let kinematic = crate::rings::kinematic_pose(moving.other(), &predicted);
+                        let c =
+                            crate::planner::phi_q_condition_at(self.phi_q.as_ref()?, &kinematic);
+                        Some(c)
+                    }),
                 phi_q_det: report.singularity.and_then(|x| x.phi_q_det),
                 recovery: report
                     .recovery

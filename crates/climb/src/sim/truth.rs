@@ -30,6 +30,9 @@ pub(super) struct Sim<'a> {
     /// The nominal installation's kinematic pose (both rings centred and square): what the
     /// controller is told.
     pub(super) nominal: Isometry3<f64>,
+    /// The constraint formulation, for the `φ_q` condition number the log carries at each
+    /// planned pose (recorded runs of robots it can model).
+    pub(super) phi_q: Option<fk::ConstraintFk>,
     pub(super) actual: [f64; 6],
     pub(super) commanded: [f64; 6],
     pub(super) clamped: [bool; 2],
@@ -111,6 +114,11 @@ impl<'a> Sim<'a> {
             hint: [0.0, u2],
             kinematic,
             nominal,
+            phi_q: if cfg.record {
+                fk::ConstraintFk::new(g).ok()
+            } else {
+                None
+            },
             actual: lengths,
             commanded: lengths,
             clamped: [true, true],
