@@ -348,3 +348,31 @@ fn the_palm_with_10_mm_of_injected_range_noise_recovers_over_the_wire() {
     assert_eq!(v["stroke_violations"], 0);
     assert_interlocks(&read(dir.path(), "commands.csv"));
 }
+
+#[test]
+fn a_stuck_ranger_does_not_hide_the_top() {
+    // Ring 2's first ranger keeps its first reading: past the end, the other two lose the
+    // structure and the top is found as with three working rangers.
+    let s = toml_file(SHORT);
+    let server = Server::start(&[]);
+    let dir = tempfile::tempdir().unwrap();
+    let out = robot(&server, s.path(), dir.path(), &["--stuck-ranger", "2:1"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(dir.path(), "summary.json")).unwrap();
+    assert_eq!(summary["stop_reason"], "reached_top");
+    assert!(read(dir.path(), "log.txt").contains("top: at most one ranger of ring 2"));
+    // Ring 2 went no more than one step (and the beam cone's 21 mm) past the 2.5 m end.
+    let poses = read(dir.path(), "poses.csv");
+    let mut lines = poses.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let c = header.iter().position(|h| *h == "ring2_s_m").unwrap();
+    let highest = lines
+        .map(|l| l.split(',').nth(c).unwrap().parse::<f64>().unwrap())
+        .fold(f64::MIN, f64::max);
+    assert!(highest <= 2.5 + 0.05 + 0.0211 + 1e-3, "{highest}");
+}

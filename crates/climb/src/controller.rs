@@ -51,25 +51,33 @@ pub const TOP_RETREAT_STEPS: usize = 2;
 /// Chance, per check, that random dropouts alone pass for the end of the structure.
 pub const TOP_FALSE_ALARM: f64 = 1e-9;
 
-/// Readings of the upper ring without any echo that make the end of the structure: the
-/// fewest `n ≥ 2` with `p³ⁿ ≤` [`TOP_FALSE_ALARM`] for rangers that lose an echo at random
-/// with probability `p` (`None`: never, when `p ≥ 0.9`, rangers that see nothing anyway).
+/// Most readings taken to confirm the end of the structure.
+pub const TOP_MAX_READINGS: usize = 50;
+
+/// Readings of the upper ring with at most one echo that make the end of the structure: the
+/// fewest `n ≥ 2` with `Pⁿ ≤` [`TOP_FALSE_ALARM`], `P = 3p²(1 − p) + p³` the chance that
+/// random dropouts (probability `p` each) leave at most one of the three rangers with an
+/// echo. At most one rather than none, so that a ranger stuck at its last reading does not
+/// hide the end. `None` (never) when more than [`TOP_MAX_READINGS`] would be needed:
+/// rangers that lose so many echoes cannot tell the end from noise.
 ///
 /// ```
 /// use stewart_climb::controller::top_readings;
-/// assert_eq!(top_readings(0.02), Some(2)); // the built-in rangers: 0.02⁶ = 6e-11
-/// assert_eq!(top_readings(0.4), Some(8)); // 0.4²⁴ = 2.8e-10
+/// assert_eq!(top_readings(0.02), Some(4)); // the built-in rangers: P = 1.2e-3
+/// assert_eq!(top_readings(0.0), Some(2));
+/// assert_eq!(top_readings(0.4), Some(20)); // P = 0.35
 /// assert_eq!(top_readings(1.0), None);
 /// ```
 pub fn top_readings(p: f64) -> Option<usize> {
-    if p.is_nan() || p >= 0.9 {
+    if !(0.0..=1.0).contains(&p) {
         return None;
     }
-    if p <= 0.0 {
+    let both = 3.0 * p * p * (1.0 - p) + p * p * p;
+    if both <= 0.0 {
         return Some(2);
     }
-    let n = (TOP_FALSE_ALARM.ln() / (3.0 * p.ln())).ceil();
-    Some((n as usize).max(2))
+    let n = (TOP_FALSE_ALARM.ln() / both.ln()).ceil();
+    (n.is_finite() && n <= TOP_MAX_READINGS as f64).then(|| (n as usize).max(2))
 }
 
 /// Times a request is sent again when its frame does not come before the controller holds.
@@ -553,27 +561,28 @@ impl Run<'_, '_> {
                 while steps < MAX_STEPS_PER_SEMICYCLE {
                     let f = self.sample(Some(moving), false)?;
                     let mut echoes = Self::echoes(&f);
-                    // The top, from the rangers alone: the upper ring has stepped up and none of
-                    // its three rangers finds the structure in `top_readings` readings in a row
-                    // (too many for random dropouts). The structure ends below the ring's
+                    // The top, from the rangers alone: the upper ring has stepped up and at most
+                    // one of its three rangers finds the structure in `top_readings` readings
+                    // in a row (too many for random dropouts; at most one, so that a stuck
+                    // ranger does not hide the end). The structure ends below the ring's
                     // plane: step back down ([`TOP_RETREAT_STEPS`]).
                     let mut top_found = retreat > 0;
                     if let Some(n) = top_readings
                         .filter(|_| !top_found && phase == Phase::Up && moving == Ring::Two)
-                        .filter(|_| steps > 0 && no_echo(&echoes))
+                        .filter(|_| steps > 0 && echo_count(&echoes) <= 1)
                     {
                         let mut k = 1;
                         while k < n {
                             let f = self.sample(Some(moving), false)?;
                             echoes = Self::echoes(&f);
-                            if !no_echo(&echoes) {
+                            if echo_count(&echoes) > 1 {
                                 break;
                             }
                             k += 1;
                         }
                         if k == n {
                             self.log(format!(
-                            "top: no ranger of ring 2 finds the structure in {n} readings; the structure ends below the ring (step {steps} of semicycle {semicycle}); stepping back down"
+                            "top: at most one ranger of ring 2 finds the structure in {n} readings; the structure ends below the ring (step {steps} of semicycle {semicycle}); stepping back down"
                         ))?;
                             top_found = true;
                             retreat = TOP_RETREAT_STEPS;
@@ -653,7 +662,7 @@ impl Run<'_, '_> {
                         }
                     };
                     if step.correction.method != CorrectionMethod::ThreePoints
-                        && !(top_found && no_echo(&echoes))
+                        && !(top_found && echo_count(&echoes) <= 1)
                     {
                         self.fallbacks += 1;
                         self.log(format!(
@@ -863,7 +872,12 @@ impl Run<'_, '_> {
 
 /// No ranger of the ring has an echo.
 fn no_echo(echoes: &[Echo; 3]) -> bool {
-    echoes.iter().all(|e| e.range().is_none())
+    echo_count(echoes) == 0
+}
+
+/// How many rangers of the ring have an echo.
+fn echo_count(echoes: &[Echo; 3]) -> usize {
+    echoes.iter().filter(|e| e.range().is_some()).count()
 }
 
 fn ring_index(r: Ring) -> usize {
