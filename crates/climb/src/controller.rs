@@ -475,7 +475,11 @@ impl Run<'_, '_> {
         let cfg = &self.s.config;
         let mut phase = Phase::Up;
         let mut moving = Ring::Two;
-        let mut turn_total = cfg.turn_deg.to_radians();
+        // The turn asked for at the top, and the total to reach in the current turn.
+        let top_turn = cfg.turn_deg.to_radians();
+        let mut turn_total = top_turn;
+        // The phase an operator's turn interrupted, to resume once it is done.
+        let mut resume: Option<Phase> = None;
         let turn_step = cfg.turn_step_deg.to_radians();
         let descend = cfg.descend;
         let n_cycles = cfg.n_cycles;
@@ -501,14 +505,19 @@ impl Run<'_, '_> {
                     OperatorCommand::Turn { deg } => {
                         self.log(format!("operator: turn by {deg:.1}°"))?;
                         turn_total = self.turned[0].max(self.turned[1]) + deg.to_radians();
+                        if phase != Phase::Turn {
+                            resume = Some(phase);
+                        }
                         phase = Phase::Turn;
                     }
                     OperatorCommand::Descend => {
                         self.log("operator: descend".into())?;
+                        resume = None;
                         phase = Phase::Down;
                     }
                     OperatorCommand::Climb => {
                         self.log("operator: climb".into())?;
+                        resume = None;
                         phase = Phase::Up;
                     }
                 }
@@ -848,13 +857,22 @@ impl Run<'_, '_> {
             if phase == Phase::Turn && self.turned.iter().all(|t| (t - turn_total).abs() < 1e-12) {
                 finished_phase = true;
             }
+            if finished_phase && phase == Phase::Turn {
+                if let Some(p) = resume.take() {
+                    // An operator's turn is done: back to what it interrupted.
+                    self.log(format!("turned; resuming the {}", p.as_str()))?;
+                    phase = p;
+                    continue;
+                }
+            }
             if finished_phase {
                 if phase == Phase::Up {
                     self.climb_time = Some(self.t);
                 }
                 match phase {
-                    Phase::Up if turn_total != 0.0 => {
+                    Phase::Up if top_turn != 0.0 => {
                         self.log(format!("top reached; turning by {:.1}°", cfg.turn_deg))?;
+                        turn_total = self.turned[0].max(self.turned[1]) + top_turn;
                         phase = Phase::Turn;
                     }
                     Phase::Up | Phase::Turn if descend => {

@@ -5,7 +5,8 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stewart_climb::config::Installation;
-use stewart_climb::controller::{Phase, TOP_RETREAT_STEPS};
+use stewart_climb::controller::{Controller, Link, LinkError, Phase, TOP_RETREAT_STEPS};
+use stewart_climb::protocol::{Frame, OperatorCommand, ToRobot};
 use stewart_climb::rings::Ring;
 use stewart_climb::structure::{PalmParams, Structure};
 use stewart_climb::{climb, ClimbConfig, Robot, StopReason};
@@ -161,4 +162,108 @@ fn unknown_installations_are_corrected_in_the_first_cycle() {
         worst_after < 0.012,
         "worst centring error after one cycle {worst_after}"
     );
+}
+
+/// The in-process link with an operator: `schedule[k]` is the command given at the start
+/// of semicycle `k + 1` (the controller reads commands between semicycles).
+struct Operated<'r, 'a> {
+    robot: &'r mut stewart_climb::SimRobot<'a>,
+    schedule: Vec<Option<OperatorCommand>>,
+    semicycle: usize,
+    /// The clamp states of the last frame.
+    clamps: [bool; 2],
+}
+
+impl Link for Operated<'_, '_> {
+    fn send(&mut self, msg: &ToRobot) -> Result<Option<Frame>, LinkError> {
+        let f = self.robot.handle(msg);
+        if let Some(f) = &f {
+            self.clamps = f.clamps;
+        }
+        Ok(f)
+    }
+    fn operator(&mut self) -> Option<OperatorCommand> {
+        self.semicycle += 1;
+        self.schedule.get(self.semicycle - 1).copied().flatten()
+    }
+}
+
+/// A climb of `structure` with `command` given at the start of semicycle `at`, and the
+/// clamp states the robot last confirmed.
+fn operated(
+    structure: &Structure,
+    at: usize,
+    command: OperatorCommand,
+) -> (stewart_climb::ClimbRun, [bool; 2]) {
+    let (robot, cfg) = (Robot::builtin(), ClimbConfig::default());
+    let mut sim = stewart_climb::SimRobot::install(structure, &robot, &cfg).unwrap();
+    let setup = sim.hello().setup().unwrap();
+    let controller = Controller::new(setup, sim.lengths());
+    let mut schedule = vec![None; at];
+    schedule[at - 1] = Some(command);
+    let mut link = Operated {
+        robot: &mut sim,
+        schedule,
+        semicycle: 0,
+        clamps: [true, true],
+    };
+    let reason = controller.run(&mut link).unwrap();
+    let clamps = link.clamps;
+    (sim.finish(reason), clamps)
+}
+
+fn phases(run: &stewart_climb::ClimbRun) -> Vec<&'static str> {
+    let mut v: Vec<&'static str> = run
+        .poses
+        .iter()
+        .map(|p| p.phase.map_or("?", |p| p.as_str()))
+        .collect();
+    v.dedup();
+    v
+}
+
+#[test]
+fn the_operator_turns_descends_holds_and_aborts_at_any_height() {
+    let pipe = Structure::straight(3.0, 0.2).unwrap();
+    // A turn half-way up: 30° in three semicycles per ring, then the climb goes on.
+    let (run, _) = operated(&pipe, 5, OperatorCommand::Turn { deg: 30.0 });
+    assert_eq!(run.summary.stop_reason, StopReason::ReachedTop);
+    assert!(
+        (run.summary.turned_deg - 30.0).abs() < 1e-9,
+        "{}",
+        run.summary.turned_deg
+    );
+    assert_eq!(phases(&run), ["climb", "turn", "climb", "top"]);
+    let turn_at = run
+        .poses
+        .iter()
+        .find(|p| p.phase == Some(Phase::Turn))
+        .unwrap();
+    assert!(
+        turn_at.ring2_s > 1.0 && turn_at.ring2_s < 2.0,
+        "{}",
+        turn_at.ring2_s
+    );
+    // A descent from half-way: back to the foot without ever reaching the top.
+    let (run, _) = operated(&pipe, 5, OperatorCommand::Descend);
+    assert_eq!(run.summary.stop_reason, StopReason::ReachedBottom);
+    assert_eq!(phases(&run), ["climb", "descend"]);
+    let highest = run.poses.iter().map(|p| p.ring2_s).fold(f64::MIN, f64::max);
+    assert!(highest < 2.0, "{highest}");
+    let last = run.poses.last().unwrap();
+    assert!(
+        last.ring1_s <= 1e-3 && last.ring1_s > -DELTA - 1e-3,
+        "{}",
+        last.ring1_s
+    );
+    // Hold and abort: both clamps closed, the legs where they were.
+    for (command, reason) in [
+        (OperatorCommand::Hold, StopReason::Held),
+        (OperatorCommand::Abort, StopReason::Aborted),
+    ] {
+        let (run, clamps) = operated(&pipe, 6, command);
+        assert_eq!(run.summary.stop_reason, reason);
+        assert_eq!(run.summary.semicycles, 5);
+        assert_eq!(clamps, [true, true], "{command:?}");
+    }
 }
