@@ -22,6 +22,40 @@ pub enum Predictor {
     Axis,
 }
 
+/// The velocity profile of the legs' moves (`[climb] motion`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Motion {
+    /// Trapezoids: the acceleration steps between 0 and `drive.max_acceleration` (its jerk
+    /// is not limited; the interlock does not check it).
+    Trapezoid,
+    /// Jerk-limited seven-segment S-curves within `drive.max_jerk` (checked by the
+    /// interlock).
+    SCurve,
+}
+
+impl Motion {
+    /// The name in scenarios and on the wire: `trapezoid` or `s-curve`.
+    ///
+    /// ```
+    /// use stewart_climb::config::Motion;
+    /// assert_eq!(Motion::parse(Motion::SCurve.as_str()), Some(Motion::SCurve));
+    /// assert_eq!(Motion::parse("trapezoid"), Some(Motion::Trapezoid));
+    /// ```
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Motion::Trapezoid => "trapezoid",
+            Motion::SCurve => "s-curve",
+        }
+    }
+
+    /// The motion of a name of [`Motion::as_str`].
+    pub fn parse(s: &str) -> Option<Motion> {
+        [Motion::Trapezoid, Motion::SCurve]
+            .into_iter()
+            .find(|m| m.as_str() == s)
+    }
+}
+
 /// Which measure step 5's singularity test uses (`[climb] singularity`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Singularity {
@@ -140,6 +174,13 @@ pub struct ClimbConfig {
     pub turn_step_deg: f64,
     /// Descend back to the bottom after the climb (and the turn).
     pub descend: bool,
+    /// The velocity profile of the moves.
+    pub motion: Motion,
+    /// Join the steps of a semicycle into one another ([`crate::trajectory::BlendedPath`]):
+    /// the next step is planned from readings taken while the legs still move, and the legs
+    /// come to rest only at the end of the semicycle, before a recovery, or when the next
+    /// step cannot be planned or blended.
+    pub blend: bool,
     /// Clearance is checked at least every this much actuator travel along each move, m.
     pub clearance_step: f64,
     /// Keep the command vectors and the per-step records (off for sweeps and benchmarks).
@@ -168,6 +209,8 @@ impl Default for ClimbConfig {
             turn_deg: 0.0,
             turn_step_deg: 10.0,
             descend: false,
+            motion: Motion::Trapezoid,
+            blend: false,
             clearance_step: 0.01,
             record: true,
             seed: 1,

@@ -20,8 +20,10 @@
 //! assert!(run.summary.reached_top);
 //! ```
 
+use crate::config::Motion;
 use crate::correction::CorrectionMethod;
 use crate::interlock::{Interlock, Verdict};
+use crate::planner::PlannedStep;
 use crate::planner::{Plan, Planner, Recovery, Refusal};
 use crate::protocol::{
     correction_name, Clamp, ControllerSetup, End, EventMsg, Frame, OperatorCommand, RingId, Sample,
@@ -30,7 +32,7 @@ use crate::protocol::{
 use crate::report::StopReason;
 use crate::rings::Ring;
 use crate::sensor::{Echo, LostEcho};
-use crate::trajectory::SyncMove;
+use crate::trajectory::{BlendedPath, SyncMove};
 
 /// Consecutive steps without any echo before the climb stops.
 pub const BLIND_STEPS: usize = 3;
@@ -126,6 +128,17 @@ pub struct Controller {
     start_lengths: [f64; 6],
 }
 
+/// A blended path being streamed: its origin in time and the control periods sent.
+struct Stream {
+    path: BlendedPath,
+    t0: f64,
+    sent: usize,
+}
+
+/// A step planned at a reading point, to be executed next: the step, the moving ring's
+/// echoes and the turn it was planned with.
+type Carried = (PlannedStep, [Echo; 3], f64);
+
 /// Why the run of the controller ended without a mission stop.
 #[derive(Debug)]
 enum Halt {
@@ -193,7 +206,13 @@ impl Controller {
         let mut run = Run {
             s,
             link,
-            guard: Interlock::new(s.limits, s.drive, self.start_lengths),
+            guard: {
+                let mut g = Interlock::new(s.limits, s.drive, self.start_lengths);
+                if s.config.motion == Motion::SCurve {
+                    g.max_jerk = Some(s.drive.max_jerk);
+                }
+                g
+            },
             seq: 0,
             t: 0.0,
             clamps: [true, true],
@@ -332,30 +351,106 @@ impl Run<'_, '_> {
         Ok(())
     }
 
-    fn setpoint(&mut self, t: f64, lengths: [f64; 6], last: bool) -> Result<Frame, Halt> {
+    fn setpoint(
+        &mut self,
+        t: f64,
+        lengths: [f64; 6],
+        last: bool,
+        via: bool,
+    ) -> Result<Frame, Halt> {
         let seq = self.next_seq();
         self.request(ToRobot::Setpoint(Setpoint {
             seq,
             t,
             lengths,
             last,
+            via,
         }))
+    }
+
+    /// The jerk limit the moves keep to (none for trapezoids).
+    fn jerk(&self) -> f64 {
+        match self.s.config.motion {
+            Motion::Trapezoid => f64::INFINITY,
+            Motion::SCurve => self.s.drive.max_jerk,
+        }
+    }
+
+    /// A blended path from the lengths commanded now.
+    fn new_stream(&self) -> Stream {
+        let d = self.s.drive;
+        Stream {
+            path: BlendedPath::new(
+                self.guard.commanded(),
+                d.max_velocity,
+                d.max_acceleration,
+                self.jerk(),
+                d.control_rate_hz,
+            ),
+            t0: self.t,
+            sent: 0,
+        }
+    }
+
+    /// Streams `s` up to control period `until`; the last setpoint sent is flagged `last`
+    /// (the legs at rest there) or `via` (a reading point).
+    fn stream_to(
+        &mut self,
+        s: &mut Stream,
+        until: usize,
+        last: bool,
+        via: bool,
+    ) -> Result<Frame, Halt> {
+        let rate = self.s.drive.control_rate_hz;
+        if until <= s.sent {
+            let here = self.guard.commanded();
+            return self.setpoint(self.t, here, last, via);
+        }
+        let mut frame = None;
+        for k in s.sent + 1..=until {
+            let end = k == until;
+            let f = self.setpoint(
+                s.t0 + k as f64 / rate,
+                s.path.at_tick(k),
+                last && end,
+                via && end,
+            )?;
+            frame = Some(f);
+        }
+        s.sent = until;
+        Ok(frame.expect("at least one period"))
+    }
+
+    /// Brings a blended path to rest at its current step's lengths.
+    fn stop_stream(&mut self, s: &mut Stream) -> Result<Frame, Halt> {
+        let end = s.path.stop();
+        self.stream_to(s, end, true, false)
     }
 
     /// Streams a synchronized move to `target` at the control rate.
     fn execute(&mut self, target: &[f64; 6]) -> Result<Frame, Halt> {
         let d = self.s.drive;
         let from = self.guard.commanded();
-        let mv = SyncMove::plan(
-            &from,
-            target,
-            d.max_velocity,
-            d.max_acceleration,
-            d.control_rate_hz,
-        );
+        let mv = match self.s.config.motion {
+            Motion::Trapezoid => SyncMove::plan(
+                &from,
+                target,
+                d.max_velocity,
+                d.max_acceleration,
+                d.control_rate_hz,
+            ),
+            Motion::SCurve => SyncMove::plan_s_curve(
+                &from,
+                target,
+                d.max_velocity,
+                d.max_acceleration,
+                d.max_jerk,
+                d.control_rate_hz,
+            ),
+        };
         let t0 = self.t;
         if mv.ticks() == 0 {
-            return self.setpoint(t0, *target, true);
+            return self.setpoint(t0, *target, true, false);
         }
         let mut last = None;
         for k in 1..=mv.ticks() {
@@ -363,6 +458,7 @@ impl Run<'_, '_> {
                 t0 + k as f64 / d.control_rate_hz,
                 mv.at_tick(k),
                 k == mv.ticks(),
+                false,
             )?;
             last = Some(f);
         }
@@ -387,7 +483,7 @@ impl Run<'_, '_> {
             if k == ticks {
                 self.clamp(moving.other(), false)?;
             }
-            self.setpoint(t0 + k as f64 / d.control_rate_hz, hold, false)?;
+            self.setpoint(t0 + k as f64 / d.control_rate_hz, hold, false, false)?;
         }
         Ok(())
     }
@@ -498,59 +594,69 @@ impl Run<'_, '_> {
             let mut next_action = 0;
             let mut refusal = None;
             let mut finished_phase = false;
+            // Blending: the path being streamed, and the next step planned at its reading
+            // point.
+            let mut stream: Option<Stream> = None;
+            let mut carried: Option<Carried> = None;
             while steps < MAX_STEPS_PER_SEMICYCLE {
-                let f = self.sample(Some(moving), false)?;
-                let echoes = Self::echoes(&f);
-                let turn = if phase == Phase::Turn {
-                    let left = turn_total - self.turned[ring_index(moving)];
-                    left.signum() * left.abs().min(turn_step)
+                let (step, echoes, turn) = if let Some(c) = carried.take() {
+                    c
                 } else {
-                    0.0
-                };
-                let step = match planner.plan(&estimate, &echoes, direction, turn) {
-                    Plan::Step(s) => s,
-                    Plan::Refuse(r) => {
-                        if r == Refusal::Singular {
-                            self.singular += 1;
-                        }
-                        refusal = Some(r);
-                        if !cfg.recovery || normal_steps > 0 {
-                            break;
-                        }
-                        // No step of the algorithm fits in this semicycle: recovery.
-                        if ladder.is_empty() {
-                            ladder = Recovery::ladder(cfg.step.max());
-                        }
-                        let mut found = None;
-                        while next_action < ladder.len() {
-                            let action = ladder[next_action];
-                            next_action += 1;
-                            if let Plan::Step(s) =
-                                planner.recover(&estimate, &echoes, direction, action)
-                            {
-                                found = Some(s);
+                    let f = self.sample(Some(moving), false)?;
+                    let echoes = Self::echoes(&f);
+                    let turn = if phase == Phase::Turn {
+                        let left = turn_total - self.turned[ring_index(moving)];
+                        left.signum() * left.abs().min(turn_step)
+                    } else {
+                        0.0
+                    };
+                    let step = match planner.plan(&estimate, &echoes, direction, turn) {
+                        Plan::Step(s) => s,
+                        Plan::Refuse(r) => {
+                            if r == Refusal::Singular {
+                                self.singular += 1;
+                            }
+                            refusal = Some(r);
+                            if !cfg.recovery || normal_steps > 0 {
                                 break;
                             }
-                        }
-                        match found {
-                            Some(s) => {
-                                self.recoveries += 1;
-                                self.log(format!(
-                                    "ring {}: recover ({r:?}): {}{}",
-                                    moving.number(),
-                                    s.recovery.map_or("", |a| a.name()),
-                                    match s.recovery {
-                                        Some(Recovery::Shorten(d)) => format!(" to Δ = {d:.4} m"),
-                                        Some(Recovery::Retract(x)) =>
-                                            format!(" {:.0} % toward mid-stroke", 100.0 * x),
-                                        _ => String::new(),
-                                    }
-                                ))?;
-                                s
+                            // No step of the algorithm fits in this semicycle: recovery.
+                            if ladder.is_empty() {
+                                ladder = Recovery::ladder(cfg.step.max());
                             }
-                            None => break,
+                            let mut found = None;
+                            while next_action < ladder.len() {
+                                let action = ladder[next_action];
+                                next_action += 1;
+                                if let Plan::Step(s) =
+                                    planner.recover(&estimate, &echoes, direction, action)
+                                {
+                                    found = Some(s);
+                                    break;
+                                }
+                            }
+                            match found {
+                                Some(s) => {
+                                    self.recoveries += 1;
+                                    self.log(format!(
+                                        "ring {}: recover ({r:?}): {}{}",
+                                        moving.number(),
+                                        s.recovery.map_or("", |a| a.name()),
+                                        match s.recovery {
+                                            Some(Recovery::Shorten(d)) =>
+                                                format!(" to Δ = {d:.4} m"),
+                                            Some(Recovery::Retract(x)) =>
+                                                format!(" {:.0} % toward mid-stroke", 100.0 * x),
+                                            _ => String::new(),
+                                        }
+                                    ))?;
+                                    s
+                                }
+                                None => break,
+                            }
                         }
-                    }
+                    };
+                    (step, echoes, turn)
                 };
                 if step.correction.method != CorrectionMethod::ThreePoints {
                     self.fallbacks += 1;
@@ -572,7 +678,79 @@ impl Run<'_, '_> {
                 } else {
                     blind = 0;
                 }
-                self.execute(&step.lengths)?;
+                // With blending, the readings taken at the step's reading point (the legs
+                // going on into the next step), the encoder lengths the next step is planned
+                // from, and a refusal of the next step.
+                let mut reading: Option<[f64; 6]> = None;
+                let mut next_from: Option<[f64; 6]> = None;
+                let mut refused_next = None;
+                let mut touched = false;
+                if cfg.blend && step.recovery.is_none() && phase != Phase::Turn {
+                    let mut s = match stream.take() {
+                        Some(s) => s,
+                        None => self.new_stream(),
+                    };
+                    // It fits: checked at the reading point, or pushed from rest.
+                    let _ = s.path.push(&step.lengths);
+                    if planner.semicycle_done(&step.lengths, step.delta, direction)
+                        || steps + 1 >= MAX_STEPS_PER_SEMICYCLE
+                    {
+                        self.stop_stream(&mut s)?;
+                    } else {
+                        let r = s.path.reading_tick();
+                        self.stream_to(&mut s, r, false, true)?;
+                        if self.faults.iter().any(|x| x == "unplaceable") {
+                            self.log(format!(
+                                "ring {}: the simulator's forward kinematics failed on the achieved lengths",
+                                moving.number()
+                            ))?;
+                            return Ok(StopReason::FkFailure);
+                        }
+                        touched = self.faults.iter().any(|x| x == "collision");
+                        let f = self.sample(Some(moving), true)?;
+                        let ends = (phase == Phase::Up && moving == Ring::Two && self.top)
+                            || (phase == Phase::Down && moving == Ring::One && self.bottom);
+                        let mut go_on = false;
+                        if !(touched || ends) {
+                            // The next step is planned from the encoders read here plus the
+                            // commanded travel left to this step's lengths.
+                            let enc = f.encoders.expect("checked by sample");
+                            let cmd = self.guard.commanded();
+                            let from: [f64; 6] =
+                                std::array::from_fn(|i| enc[i] + (step.lengths[i] - cmd[i]));
+                            let est = self.estimate(planner, &from, &mut fk_in_a_row)?;
+                            let next_echoes = Self::echoes(&f);
+                            if fk_in_a_row < FK_FAILURES_IN_A_ROW {
+                                match planner.plan(&est, &next_echoes, direction, 0.0) {
+                                    Plan::Step(n) => {
+                                        let mut trial = s.path;
+                                        go_on = trial.push(&n.lengths).is_ok();
+                                        carried = Some((n, next_echoes, 0.0));
+                                        next_from = Some(from);
+                                        if go_on {
+                                            reading = Some(enc);
+                                            estimate = est;
+                                        }
+                                    }
+                                    Plan::Refuse(r) => {
+                                        if r == Refusal::Singular {
+                                            self.singular += 1;
+                                        }
+                                        refused_next = Some(r);
+                                    }
+                                }
+                            }
+                        }
+                        if !go_on {
+                            self.stop_stream(&mut s)?;
+                        }
+                    }
+                    if carried.is_some() {
+                        stream = Some(s);
+                    }
+                } else {
+                    self.execute(&step.lengths)?;
+                }
                 if self.faults.iter().any(|x| x == "unplaceable") {
                     self.log(format!(
                         "ring {}: the simulator's forward kinematics failed on the achieved lengths",
@@ -580,22 +758,34 @@ impl Run<'_, '_> {
                     ))?;
                     return Ok(StopReason::FkFailure);
                 }
-                let collided = self.faults.iter().any(|x| x == "collision");
+                let collided = touched || self.faults.iter().any(|x| x == "collision");
                 steps += 1;
                 if step.recovery.is_none() {
                     normal_steps += 1;
                     refusal = None;
                 }
+                if let Some(r) = refused_next {
+                    refusal = Some(r);
+                }
                 self.max_condition = self.max_condition.max(step.condition);
-                let f = self.sample(None, true)?;
-                let encoders = f.encoders.expect("checked by sample");
-                let planned_from = std::mem::replace(&mut plan_encoders, encoders);
-                estimate = self.estimate(planner, &encoders, &mut fk_in_a_row)?;
+                // The step's pose: from the encoders read at its reading point while the
+                // legs go on, else at rest at its end.
+                let (encoders, shown) = match reading {
+                    Some(enc) => (enc, planner.pose_of(&enc).unwrap_or(estimate)),
+                    None => {
+                        let f = self.sample(None, true)?;
+                        let encoders = f.encoders.expect("checked by sample");
+                        estimate = self.estimate(planner, &encoders, &mut fk_in_a_row)?;
+                        (encoders, estimate)
+                    }
+                };
+                let planned_from =
+                    std::mem::replace(&mut plan_encoders, next_from.unwrap_or(encoders));
                 self.link.send(&ToRobot::Report(StepReport {
                     semicycle,
                     step: steps,
                     moving: RingId(moving),
-                    estimate: WirePose::from(&estimate),
+                    estimate: WirePose::from(&shown),
                     commanded: step.lengths,
                     delta: step.delta,
                     correction: correction_name(step.correction.method).into(),
@@ -652,7 +842,9 @@ impl Run<'_, '_> {
                     finished_phase = true;
                     break;
                 }
-                if planner.semicycle_done(&step.lengths, step.delta, direction) {
+                if refused_next.is_some()
+                    || planner.semicycle_done(&step.lengths, step.delta, direction)
+                {
                     break;
                 }
             }

@@ -195,7 +195,9 @@ impl Interlock {
             }
             if let Some(j) = self.max_jerk {
                 let jerk = (a[i] - self.acceleration[i]) / dt;
-                if jerk.abs() > j * (1.0 + TOLERANCE) {
+                // The rounding floor of a third difference of lengths of this size.
+                let floor = 16.0 * f64::EPSILON * self.limits.max.abs() / (dt * dt * dt);
+                if jerk.abs() > j * (1.0 + TOLERANCE) + floor {
                     return Verdict::Refuse(format!(
                         "setpoint l{} jerk {:.6} m/s³ beyond {j} m/s³",
                         i + 1,

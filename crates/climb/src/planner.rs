@@ -450,6 +450,21 @@ impl<'a> Planner<'a> {
         }
     }
 
+    /// The forward kinematics of `encoders` as [`Planner::estimate`] solves it, without
+    /// counting a failure (`None`): the pose a report shows, not one a plan starts from.
+    pub fn pose_of(&self, encoders: &[f64; 6]) -> Option<Isometry3<f64>> {
+        let opts = fk::NewtonOptions {
+            tolerance: 1e-12,
+            max_iterations: 50,
+        };
+        match &self.constraint_fk {
+            None => fk::newton(self.g, encoders, &self.last_kinematic, &opts),
+            Some(model) => model.solve(encoders, &self.last_kinematic, &opts),
+        }
+        .ok()
+        .map(|s| s.pose)
+    }
+
     /// Steps 2–4 for the free ring at the estimated kinematic pose `estimate`, given its
     /// rangers' readings: the next leg lengths, or a refusal.
     ///

@@ -16,7 +16,7 @@
 //!
 //! ```
 //! use stewart_climb::protocol::{ToRobot, Setpoint};
-//! let m = ToRobot::Setpoint(Setpoint { seq: 3, t: 0.02, lengths: [0.65; 6], last: false });
+//! let m = ToRobot::Setpoint(Setpoint { seq: 3, t: 0.02, lengths: [0.65; 6], last: false, via: false });
 //! let line = serde_json::to_string(&m).unwrap();
 //! assert!(line.starts_with(r#"{"type":"setpoint","seq":3"#));
 //! assert_eq!(serde_json::from_str::<ToRobot>(&line).unwrap(), m);
@@ -119,6 +119,12 @@ pub struct RobotSpec {
     pub max_velocity: f64,
     /// Largest actuator acceleration, m/s².
     pub max_acceleration: f64,
+    /// Largest actuator jerk, m/s³ (left out: 1 m/s³, the built-in drive's).
+    #[serde(
+        default = "default_max_jerk",
+        skip_serializing_if = "is_default_max_jerk"
+    )]
+    pub max_jerk: f64,
     /// Rate of the setpoints, Hz.
     pub control_rate_hz: f64,
     /// Time the clamps take to swap, s.
@@ -162,6 +168,12 @@ pub struct MissionSpec {
     /// an SVD of a 49×49 matrix per step). Left out: `false`.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub record: bool,
+    /// The moves' velocity profile: `trapezoid` or `s-curve` (left out: `trapezoid`).
+    #[serde(default = "default_motion", skip_serializing_if = "is_trapezoid")]
+    pub motion: String,
+    /// Blend the steps of a semicycle into one another (left out: `false`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub blend: bool,
     /// Turn at the top, degrees.
     pub turn_deg: f64,
     /// Largest turn per semicycle, degrees.
@@ -185,6 +197,22 @@ fn default_max_phi_q_condition() -> f64 {
 
 fn default_true() -> bool {
     true
+}
+
+fn default_max_jerk() -> f64 {
+    crate::robot::DEFAULT_MAX_JERK
+}
+
+fn is_default_max_jerk(v: &f64) -> bool {
+    *v == crate::robot::DEFAULT_MAX_JERK
+}
+
+fn default_motion() -> String {
+    "trapezoid".into()
+}
+
+fn is_trapezoid(s: &str) -> bool {
+    s == "trapezoid"
 }
 
 // The defaults are left out when writing, so that a mission without the optional fields
@@ -320,6 +348,10 @@ pub struct Setpoint {
     /// The last setpoint of a move: the robot settles there.
     #[serde(default)]
     pub last: bool,
+    /// A reading point of a blended move: the legs go on, but the step ends here for the
+    /// robot's records (left out: `false`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub via: bool,
 }
 
 /// Close or open a ring's clamp.
@@ -567,6 +599,7 @@ impl RobotSpec {
             ranger_azimuths_deg: rangers.azimuths_deg,
             max_velocity: drive.max_velocity,
             max_acceleration: drive.max_acceleration,
+            max_jerk: drive.max_jerk,
             control_rate_hz: drive.control_rate_hz,
             clamp_swap_s: drive.clamp_swap_s,
         }
@@ -604,6 +637,8 @@ impl MissionSpec {
             max_phi_q_condition: cfg.max_phi_q_condition,
             recovery: cfg.recovery,
             record: cfg.record,
+            motion: cfg.motion.as_str().into(),
+            blend: cfg.blend,
             turn_deg: cfg.turn_deg,
             turn_step_deg: cfg.turn_step_deg,
             descend: cfg.descend,
@@ -649,6 +684,7 @@ impl Hello {
         let drive = Drive {
             max_velocity: r.max_velocity,
             max_acceleration: r.max_acceleration,
+            max_jerk: r.max_jerk,
             control_rate_hz: r.control_rate_hz,
             clamp_swap_s: r.clamp_swap_s,
             tracking_sigma: 0.0,
@@ -690,6 +726,13 @@ impl Hello {
             })?,
             max_phi_q_condition: m.max_phi_q_condition,
             recovery: m.recovery,
+            motion: crate::config::Motion::parse(&m.motion).ok_or_else(|| {
+                format!(
+                    "hello.mission.motion = {:?}: trapezoid or s-curve",
+                    m.motion
+                )
+            })?,
+            blend: m.blend,
             turn_deg: m.turn_deg,
             turn_step_deg: m.turn_step_deg,
             descend: m.descend,

@@ -74,6 +74,9 @@ pub struct Drive {
     pub max_velocity: f64,
     /// Largest actuator acceleration, m/s².
     pub max_acceleration: f64,
+    /// Largest actuator jerk, m/s³ (the S-curve moves keep within it; see
+    /// [`DEFAULT_MAX_JERK`]).
+    pub max_jerk: f64,
     /// Rate of the command vectors sent to the actuators, Hz.
     pub control_rate_hz: f64,
     /// Time to clamp one ring and release the other, s.
@@ -81,6 +84,13 @@ pub struct Drive {
     /// Standard deviation of the actuators' positioning error (achieved − commanded), m.
     pub tracking_sigma: f64,
 }
+
+/// The built-in drive's jerk limit, m/s³: the acceleration ramps of an S-curve move take
+/// `max_acceleration / max_jerk` = 0.1 s, five control periods at 50 Hz, so a move from
+/// rest costs 0.1 s more than the trapezoid while its acceleration never steps (a
+/// trapezoid sampled at 50 Hz steps it by 0.1 m/s² in one period: 5 m/s³, up to 7.5 m/s³
+/// once stretched to whole periods).
+pub const DEFAULT_MAX_JERK: f64 = 1.0;
 
 /// Everything the climb simulator needs to know about the robot.
 #[derive(Debug, Clone, PartialEq)]
@@ -156,6 +166,7 @@ impl Robot {
             drive: Drive {
                 max_velocity: 0.05,
                 max_acceleration: 0.10,
+                max_jerk: DEFAULT_MAX_JERK,
                 control_rate_hz: 50.0,
                 clamp_swap_s: 2.0,
                 tracking_sigma: 0.0,
@@ -253,6 +264,7 @@ impl Robot {
         let d = &self.drive;
         positive("drive.max_velocity", d.max_velocity)?;
         positive("drive.max_acceleration", d.max_acceleration)?;
+        positive("drive.max_jerk", d.max_jerk)?;
         in_range("drive.control_rate_hz", d.control_rate_hz, 1.0, 10_000.0)?;
         non_negative("drive.clamp_swap_s", d.clamp_swap_s)?;
         in_range("drive.tracking_sigma", d.tracking_sigma, 0.0, 0.01)?;

@@ -429,7 +429,9 @@ impl BlendedPath {
         let r = jerk_fraction(big, self.a_max, self.j_max);
         let c = centre as f64 / self.rate;
         let start = c - 0.5 * duration;
-        let at = std::array::from_fn(|i| self.via[i] + self.velocity[i] * (start - self.via_tick as f64 / self.rate));
+        let at = std::array::from_fn(|i| {
+            self.via[i] + self.velocity[i] * (start - self.via_tick as f64 / self.rate)
+        });
         (
             Blend {
                 start,

@@ -55,7 +55,7 @@ proptest! {
                 Op::Set { dt, dl } => {
                     let t = m.t + dt;
                     let lengths: [f64; 6] = std::array::from_fn(|i| m.lengths[i] + dl[i]);
-                    let msg = ToRobot::Setpoint(Setpoint { seq, t, lengths, last: false });
+                    let msg = ToRobot::Setpoint(Setpoint { seq, t, lengths, last: false, via: false });
                     if lock.check(&msg) == Verdict::Pass {
                         prop_assert!(lengths.iter().all(|l| limits.contains(*l)));
                         if lengths != m.lengths {

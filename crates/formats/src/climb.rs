@@ -29,6 +29,8 @@ pub const MAX_NAME_CHARS: usize = 200;
 pub const MAX_VELOCITY: (f64, f64) = (1e-4, 10.0);
 /// Range of `drive.max_acceleration`, m/s².
 pub const MAX_ACCELERATION: (f64, f64) = (1e-4, 100.0);
+/// Range of `drive.max_jerk`, m/s³.
+pub const MAX_JERK: (f64, f64) = (1e-3, 1e4);
 /// Range of `drive.clamp_swap_s`, s.
 pub const CLAMP_SWAP_S: (f64, f64) = (0.0, 60.0);
 
@@ -138,6 +140,9 @@ pub(crate) fn read(doc: &Doc, default_name: &str) -> Result<ClimbScenario> {
                 MAX_ACCELERATION.1,
                 " m/s²",
             )?;
+        }
+        if let Some(v) = t.opt_f64("max_jerk")? {
+            d.max_jerk = check_range(&t, "max_jerk", v, MAX_JERK.0, MAX_JERK.1, " m/s³")?;
         }
         set(&mut t, "control_rate_hz", &mut d.control_rate_hz)?;
         if let Some(v) = t.opt_f64("clamp_swap_s")? {
@@ -259,6 +264,12 @@ fn read_climb(c: &mut Section<'_>, cfg: &mut ClimbConfig) -> Result<()> {
     set(c, "turn_step_deg", &mut cfg.turn_step_deg)?;
     if let Some(d) = c.opt_bool("descend")? {
         cfg.descend = d;
+    }
+    if let Some(m) = c.opt_choice("motion", &["trapezoid", "s-curve"])? {
+        cfg.motion = stewart_climb::config::Motion::parse(m).unwrap_or(cfg.motion);
+    }
+    if let Some(b) = c.opt_bool("blend")? {
+        cfg.blend = b;
     }
     set(c, "clearance_step", &mut cfg.clearance_step)?;
     Ok(())

@@ -61,7 +61,10 @@ impl<'a> SimRobot<'a> {
                 .check(structure.length(), &robot.drive)?;
         }
         let sim = Sim::install(structure, robot, cfg)?;
-        let guard = Interlock::new(sim.limits, robot.drive, sim.commanded);
+        let mut guard = Interlock::new(sim.limits, robot.drive, sim.commanded);
+        if cfg.motion == crate::config::Motion::SCurve {
+            guard.max_jerk = Some(robot.drive.max_jerk);
+        }
         Ok(SimRobot {
             faults_cfg: SimFaults::default(),
             fault_rng: rand::SeedableRng::seed_from_u64(0),
@@ -170,7 +173,9 @@ impl<'a> SimRobot<'a> {
                 if sp.lengths != sim.commanded {
                     self.moving = free;
                 }
-                if sp.last {
+                if sp.last || sp.via {
+                    // The end of a move, or a reading point of a blended one: the truth
+                    // settles there (along the straight line from where it last settled).
                     let moving = self.moving.or(free).unwrap_or(Ring::Two);
                     self.moving = None;
                     let lag = self.faults_cfg.actuator_lag;
@@ -182,10 +187,15 @@ impl<'a> SimRobot<'a> {
                     };
                     let settled = self.sim.settle(moving, &target);
                     self.sim.force_tally.end_move();
+                    // Settled twice before a report (a reading point, then a stop): the step's
+                    // clearance is the smaller.
+                    let before = self.pending.take().map_or(f64::INFINITY, |p| p.clearance);
                     match settled {
-                        Move::Done(c) => self.pending = Some(self.sim.after_move(moving, c)),
+                        Move::Done(c) => {
+                            self.pending = Some(self.sim.after_move(moving, c.min(before)))
+                        }
                         Move::Collision(c) => {
-                            self.pending = Some(self.sim.after_move(moving, c));
+                            self.pending = Some(self.sim.after_move(moving, c.min(before)));
                             self.faults.push("collision".into());
                         }
                         Move::Unplaceable => self.faults.push("unplaceable".into()),

@@ -35,7 +35,7 @@ pub(super) struct Tally {
 pub(super) struct Pending {
     moving: Ring,
     centring: f64,
-    clearance: f64,
+    pub(super) clearance: f64,
 }
 
 impl Sim<'_> {
