@@ -185,6 +185,52 @@ fn two_processes_reproduce_the_in_process_climb_bit_for_bit() {
 }
 
 #[test]
+fn two_processes_reproduce_a_blended_s_curve_climb_bit_for_bit() {
+    // Steps joined within each semicycle: setpoints flagged `via` at the reading points,
+    // where the robot settles its truth and the controller plans the next step.
+    let s = toml_file(SHORT);
+    let scenario = toml_file(&include_str!("../../../scenarios/palm.toml").replacen(
+        "[climb]\n",
+        "[climb]\nmotion = \"s-curve\"\nblend = true\n",
+        1,
+    ));
+    let one = tempfile::tempdir().unwrap();
+    let v = json_stdout(
+        stewart()
+            .args(["climb", "--json", "--structure"])
+            .arg(s.path())
+            .arg("--scenario")
+            .arg(scenario.path())
+            .arg("--out")
+            .arg(one.path()),
+    );
+    assert_eq!(v["stop_reason"], "reached_top");
+    let server = Server::start(&[]);
+    let two = tempfile::tempdir().unwrap();
+    let out = robot(
+        &server,
+        s.path(),
+        two.path(),
+        &["--scenario", scenario.path().to_str().unwrap()],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "commands.csv",
+        "poses.csv",
+        "forces.csv",
+        "summary.json",
+        "log.txt",
+    ] {
+        assert!(read(one.path(), f) == read(two.path(), f), "{f} differs");
+    }
+    assert_interlocks(&read(two.path(), "commands.csv"));
+}
+
+#[test]
 fn robot_faults_stop_cleanly_and_never_break_the_interlocks() {
     let s = toml_file(SHORT);
     let server = Server::start(&[]);
