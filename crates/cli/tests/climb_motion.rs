@@ -12,13 +12,20 @@ const PALM: &str = include_str!("../../../scenarios/palm.toml");
 
 /// The built-in palm with `[climb]` `motion` and `blend` set (the drive's limits untouched).
 fn palm_with(motion: &str, blend: bool) -> tempfile::NamedTempFile {
-    let text = PALM.replacen(
-        "[climb]\n",
-        &format!("[climb]\nmotion = \"{motion}\"\nblend = {blend}\n"),
-        1,
-    );
-    assert_ne!(text, PALM);
-    toml_file(&text)
+    toml_file(&edited(&[
+        ("motion = \"trapezoid\"", &format!("motion = \"{motion}\"")),
+        ("blend = false", &format!("blend = {blend}")),
+    ]))
+}
+
+/// The built-in palm's text with each `(from, to)` replaced once.
+fn edited(pairs: &[(&str, &str)]) -> String {
+    let mut text = PALM.to_string();
+    for (from, to) in pairs {
+        assert!(text.contains(from), "{from}");
+        text = text.replacen(from, to, 1);
+    }
+    text
 }
 
 fn climb(scenario: &Path, out: &Path) -> serde_json::Value {
@@ -101,11 +108,7 @@ fn blended_s_curves_climb_the_palm_at_least_30_percent_faster_within_every_limit
 #[test]
 fn a_blended_climb_replays_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();
-    let s = toml_file(&PALM.replacen(
-        "[climb]\n",
-        "[climb]\nmotion = \"s-curve\"\nblend = true\n",
-        1,
-    ));
+    let s = palm_with("s-curve", true);
     let pipe = toml_file("kind = \"straight\"\nlength = 3.0\nradius = 0.2\n");
     let v = json_stdout(
         stewart()
@@ -129,7 +132,7 @@ fn a_blended_climb_replays_bit_for_bit() {
 
 #[test]
 fn bad_motion_values_are_refused_with_the_field() {
-    let neg = toml_file(&PALM.replacen("[drive]\n", "[drive]\nmax_jerk = -1.0\n", 1));
+    let neg = toml_file(&edited(&[("max_jerk = 1.0", "max_jerk = -1.0")]));
     one_line_error(
         stewart()
             .args(["climb", "--json", "--scenario"])
@@ -137,7 +140,7 @@ fn bad_motion_values_are_refused_with_the_field() {
         2,
         "drive.max_jerk = -1 must be a finite number in [0.001, 10000] m/s³",
     );
-    let bad = toml_file(&PALM.replacen("[climb]\n", "[climb]\nmotion = \"sine\"\n", 1));
+    let bad = toml_file(&edited(&[("motion = \"trapezoid\"", "motion = \"sine\"")]));
     one_line_error(
         stewart()
             .args(["climb", "--json", "--scenario"])
@@ -145,7 +148,7 @@ fn bad_motion_values_are_refused_with_the_field() {
         2,
         "climb.motion = \"sine\" must be one of trapezoid, s-curve",
     );
-    let bad = toml_file(&PALM.replacen("[climb]\n", "[climb]\nblend = 1\n", 1));
+    let bad = toml_file(&edited(&[("blend = false", "blend = 1")]));
     one_line_error(
         stewart()
             .args(["climb", "--json", "--scenario"])

@@ -189,11 +189,11 @@ fn two_processes_reproduce_a_blended_s_curve_climb_bit_for_bit() {
     // Steps joined within each semicycle: setpoints flagged `via` at the reading points,
     // where the robot settles its truth and the controller plans the next step.
     let s = toml_file(SHORT);
-    let scenario = toml_file(&include_str!("../../../scenarios/palm.toml").replacen(
-        "[climb]\n",
-        "[climb]\nmotion = \"s-curve\"\nblend = true\n",
-        1,
-    ));
+    let scenario = toml_file(
+        &include_str!("../../../scenarios/palm.toml")
+            .replacen("motion = \"trapezoid\"", "motion = \"s-curve\"", 1)
+            .replacen("blend = false", "blend = true", 1),
+    );
     let one = tempfile::tempdir().unwrap();
     let v = json_stdout(
         stewart()
