@@ -213,3 +213,89 @@ impl Interlock {
         Verdict::Pass
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::{Clamp, RingId, Setpoint};
+    use crate::trajectory::SyncMove;
+    use crate::Robot;
+
+    /// An interlock with ring 2 released and confirmed open, checking `jerk`.
+    fn released(jerk: Option<f64>) -> (Interlock, Drive) {
+        let r = Robot::builtin();
+        let mut lock = Interlock::new(r.limits().unwrap(), r.drive, [0.65; 6]);
+        lock.max_jerk = jerk;
+        let open = ToRobot::Clamp(Clamp {
+            seq: 1,
+            ring: RingId(Ring::Two),
+            close: false,
+        });
+        assert_eq!(lock.check(&open), Verdict::Pass);
+        lock.observe(&Frame {
+            seq: 1,
+            ack: 1,
+            t: 0.0,
+            clamps: [true, false],
+            encoders: None,
+            ranges: None,
+            top: false,
+            bottom: false,
+            faults: Vec::new(),
+        });
+        (lock, r.drive)
+    }
+
+    fn stream(lock: &mut Interlock, mv: &SyncMove, rate: f64) -> Verdict {
+        for k in 1..=mv.ticks() {
+            let v = lock.check(&ToRobot::Setpoint(Setpoint {
+                seq: 1 + k as u64,
+                t: k as f64 / rate,
+                lengths: mv.at_tick(k),
+                last: k == mv.ticks(),
+                via: false,
+            }));
+            if v != Verdict::Pass {
+                return v;
+            }
+        }
+        Verdict::Pass
+    }
+
+    #[test]
+    fn the_jerk_limit_refuses_trapezoids_and_passes_s_curves() {
+        let to = [0.70, 0.69, 0.70, 0.71, 0.70, 0.70];
+        let (mut lock, d) = released(Some(DEFAULT_JERK_FOR_TEST));
+        let trapezoid = SyncMove::plan(
+            &[0.65; 6],
+            &to,
+            d.max_velocity,
+            d.max_acceleration,
+            d.control_rate_hz,
+        );
+        // The first period of a trapezoid steps the acceleration from 0: a sampled jerk of
+        // about a_max / dt / 2 = 2.5 m/s³ > 1 m/s³.
+        match stream(&mut lock, &trapezoid, d.control_rate_hz) {
+            Verdict::Refuse(why) => assert!(why.contains("jerk"), "{why}"),
+            Verdict::Pass => panic!("a trapezoid passed a 1 m/s³ jerk limit"),
+        }
+        let (mut lock, d) = released(Some(DEFAULT_JERK_FOR_TEST));
+        let s = SyncMove::plan_s_curve(
+            &[0.65; 6],
+            &to,
+            d.max_velocity,
+            d.max_acceleration,
+            d.max_jerk,
+            d.control_rate_hz,
+        );
+        assert_eq!(stream(&mut lock, &s, d.control_rate_hz), Verdict::Pass);
+        // Without a jerk limit the trapezoid passes.
+        let (mut lock, d) = released(None);
+        assert_eq!(
+            stream(&mut lock, &trapezoid, d.control_rate_hz),
+            Verdict::Pass
+        );
+    }
+
+    const DEFAULT_JERK_FOR_TEST: f64 = crate::robot::DEFAULT_MAX_JERK;
+}
