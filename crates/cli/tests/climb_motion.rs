@@ -52,11 +52,11 @@ fn sampled(commands: &str, dt: f64) -> (f64, f64, f64) {
         if (0..3).any(|m| ((rows[k - m][0] - rows[k - m - 1][0]) - dt).abs() > 1e-6) {
             continue;
         }
-        for i in 3..9 {
-            let x = |m: usize| rows[k - m][i];
-            let v = (x(0) - x(1)) / dt;
-            let a = (x(0) - 2.0 * x(1) + x(2)) / (dt * dt);
-            let j = (x(0) - 3.0 * x(1) + 3.0 * x(2) - x(3)) / (dt * dt * dt);
+        let legs = |m: usize| &rows[k - m][3..9];
+        for (((x0, x1), x2), x3) in legs(0).iter().zip(legs(1)).zip(legs(2)).zip(legs(3)) {
+            let v = (x0 - x1) / dt;
+            let a = (x0 - 2.0 * x1 + x2) / (dt * dt);
+            let j = (x0 - 3.0 * x1 + 3.0 * x2 - x3) / (dt * dt * dt);
             vm = vm.max(v.abs());
             am = am.max(a.abs());
             jm = jm.max(j.abs());

@@ -618,7 +618,9 @@ mod tests {
         assert!((m.duration() - (t * rate).ceil() / rate).abs() < 1e-12);
         // Jerk only (D < 2 a³/j² = 2 mm): (32 D / j)^(1/3) = 0.317480 s for 1 mm.
         let m = SyncMove::plan_s_curve(&from, &[0.501; 6], v, a, j, rate);
-        assert!((m.duration() - 0.318).abs() < 1e-12, "{}", m.duration());
+        let t = (32.0 * 0.001 / j).cbrt();
+        assert!((t - 0.317_480).abs() < 1e-6);
+        assert!((m.duration() - (t * rate).ceil() / rate).abs() < 1e-12);
         assert!(m.jerk() <= j && m.acceleration() < a);
     }
 
