@@ -690,8 +690,12 @@ impl Run<'_, '_> {
                         Some(s) => s,
                         None => self.new_stream(),
                     };
-                    // It fits: checked at the reading point, or pushed from rest.
-                    let _ = s.path.push(&step.lengths);
+                    // It fits (checked at the reading point, or pushed from rest); should it
+                    // not, the legs stop first and it starts from rest.
+                    if s.path.push(&step.lengths).is_err() {
+                        self.stop_stream(&mut s)?;
+                        let _ = s.path.push(&step.lengths);
+                    }
                     if planner.semicycle_done(&step.lengths, step.delta, direction)
                         || steps + 1 >= MAX_STEPS_PER_SEMICYCLE
                     {
