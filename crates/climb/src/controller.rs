@@ -681,7 +681,7 @@ impl Run<'_, '_> {
                 // With blending, the readings taken at the step's reading point (the legs
                 // going on into the next step), the encoder lengths the next step is planned
                 // from, and a refusal of the next step.
-                let mut reading: Option<[f64; 6]> = None;
+                let mut reading: Option<([f64; 6], Option<nalgebra::Isometry3<f64>>)> = None;
                 let mut next_from: Option<[f64; 6]> = None;
                 let mut refused_next = None;
                 let mut touched = false;
@@ -719,6 +719,9 @@ impl Run<'_, '_> {
                             // The next step is planned from the encoders read here plus the
                             // commanded travel left to this step's lengths.
                             let enc = f.encoders.expect("checked by sample");
+                            // The pose shown in the report, solved before the next plan
+                            // moves the first guess on.
+                            let here = planner.pose_of(&enc);
                             let cmd = self.guard.commanded();
                             let from: [f64; 6] =
                                 std::array::from_fn(|i| enc[i] + (step.lengths[i] - cmd[i]));
@@ -732,7 +735,7 @@ impl Run<'_, '_> {
                                         carried = Some((n, next_echoes, 0.0));
                                         next_from = Some(from);
                                         if go_on {
-                                            reading = Some(enc);
+                                            reading = Some((enc, here));
                                             estimate = est;
                                         }
                                     }
@@ -775,7 +778,7 @@ impl Run<'_, '_> {
                 // The step's pose: from the encoders read at its reading point while the
                 // legs go on, else at rest at its end.
                 let (encoders, shown) = match reading {
-                    Some(enc) => (enc, planner.pose_of(&enc).unwrap_or(estimate)),
+                    Some((enc, here)) => (enc, here.unwrap_or(estimate)),
                     None => {
                         let f = self.sample(None, true)?;
                         let encoders = f.encoders.expect("checked by sample");
