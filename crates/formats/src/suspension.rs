@@ -24,6 +24,7 @@ use std::path::Path;
 use stewart_kinematics::Geometry;
 use stewart_suspension::cable::CableKind;
 use stewart_suspension::config::{
+    CableDynamicsSpec, CableModel,
     limits, ActuatorSpec, BaseMotionSpec, CableSpec, CarSpec, ControlSpec, ControllerKind,
     EnvironmentSpec, ImuSpec, LegsSpec, MountSpec, PlatformSpec, Scenario, SensorSpec,
     SimulationSpec, TrackerSpec, WindSpec,
@@ -129,6 +130,8 @@ pub(crate) struct Sections {
     pub(crate) control: Option<ControlSpec>,
     pub(crate) simulation: Option<SimulationSpec>,
     pub(crate) base_motion: Option<BaseMotionSpec>,
+    /// `[cable_dynamics]`, or its defaults.
+    pub(crate) cable_dynamics: CableDynamicsSpec,
     /// Line of `legs.massless` (or of `[legs]`).
     pub(crate) legs_massless_line: Option<usize>,
 }
@@ -147,6 +150,7 @@ impl Sections {
             mount: need(self.mount, doc, "mount")?,
             legs: need(self.legs, doc, "legs")?,
             cables: need(self.cables, doc, "[cables]")?,
+            cable_dynamics: self.cable_dynamics,
             wind: need(self.wind, doc, "wind")?,
             sensor: need(self.sensor, doc, "sensor")?,
             actuator: need(self.actuator, doc, "actuator")?,
@@ -303,6 +307,7 @@ pub(crate) fn read_sections(doc: &Doc) -> Result<Sections> {
                     ea: t.f64("ea")?,
                     mass_per_length: t.f64_or("mass_per_length", 0.0)?,
                     pretension: t.opt_f64("pretension")?,
+                    diameter: t.f64_or("diameter", 0.0)?,
                 };
                 t.finish()?;
                 c.validate(i).map_err(|e| located(doc, e))?;
@@ -438,6 +443,25 @@ pub(crate) fn read_sections(doc: &Doc) -> Result<Sections> {
         },
         SimulationSpec::validate,
     )?;
+    let cable_dynamics = section(
+        &mut root,
+        "cable_dynamics",
+        doc,
+        |t| {
+            let model = match t.opt_choice("model", &["quasi-static", "chain"])? {
+                Some("chain") => CableModel::Chain,
+                _ => CableModel::QuasiStatic,
+            };
+            Ok(CableDynamicsSpec {
+                model,
+                nodes: t
+                    .opt_int("nodes", 2, limits::CHAIN_NODES as i64)?
+                    .map_or(20, |n| n as usize),
+                drag_coefficient: t.f64_or("drag_coefficient", 1.2)?,
+            })
+        },
+        CableDynamicsSpec::validate,
+    )?;
     let base_motion = section(
         &mut root,
         "base_motion",
@@ -467,6 +491,7 @@ pub(crate) fn read_sections(doc: &Doc) -> Result<Sections> {
         control,
         simulation,
         base_motion,
+        cable_dynamics: cable_dynamics.unwrap_or_default(),
         legs_massless_line,
     })
 }

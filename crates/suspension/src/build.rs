@@ -15,7 +15,8 @@
 
 use crate::body::{BodyState, Inertia};
 use crate::cable_design::cut;
-use crate::config::Scenario;
+use crate::chain_coupling::{build_chains, ChainSystem};
+use crate::config::{CableModel, Scenario};
 use crate::error::SuspensionError;
 use crate::leg::{Leg, LegBodies};
 use crate::modal::{modes, Modes};
@@ -43,6 +44,19 @@ pub struct System {
     pub modes: Modes,
     /// Cable tensions at the design position, N.
     pub design_tensions: Vec<f64>,
+    /// The moving cables, with `[cable_dynamics] model = "chain"`.
+    pub chains: Option<ChainSystem>,
+}
+
+impl System {
+    /// The lowest natural frequency of the cable model the runs use (the coupled modes'
+    /// with moving cables), Hz.
+    pub fn lowest_frequency(&self) -> f64 {
+        self.chains
+            .as_ref()
+            .and_then(|c| c.modes.frequencies.first().copied())
+            .unwrap_or(self.modes.frequencies[0])
+    }
 }
 
 /// `R = Rz(yaw) Ry(pitch) Rx(roll)` from degrees.
@@ -120,6 +134,7 @@ pub fn build(scn: &Scenario) -> Result<System, SuspensionError> {
                 coulomb: scn.actuator.coulomb_friction_n,
                 viscous: scn.actuator.viscous_friction,
             }),
+        point_loads: Vec::new(),
     };
     let car_pose = Isometry3::translation(
         scn.car.position[0],
@@ -148,7 +163,12 @@ pub fn build(scn: &Scenario) -> Result<System, SuspensionError> {
     }
     let modes = modes(&model, &design.car, &design.platform, &Vector3::zeros())?;
     let target = model.ring2_pose(&design.platform);
+    let chains = match scn.cable_dynamics.model {
+        CableModel::QuasiStatic => None,
+        CableModel::Chain => Some(build_chains(scn, &model, &design, &nominal_lengths)?),
+    };
     Ok(System {
+        chains,
         model,
         scenario: scn.clone(),
         design,

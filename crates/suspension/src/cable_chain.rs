@@ -165,6 +165,16 @@ fn secant_tension(ea: f64, l0: f64, la: f64, lb: f64) -> f64 {
     }
 }
 
+/// The drag on each end of a still segment `d` in the wind `w`: half of
+/// `½ ρ C_d D ℓ |w_n| w_n` (`drag_k = ½ ρ C_d D`), `w_n` the part of `w` across the segment.
+#[inline]
+fn still_drag(drag_k: f64, d: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
+    let l = d.norm();
+    let t = d / l;
+    let vn = w - t * t.dot(w);
+    vn * (0.5 * drag_k * l * vn.norm())
+}
+
 impl CableChain {
     /// A chain with its nodes at `positions` (interior nodes, from the anchor's side) and
     /// at rest, between `anchor` and `end`.
@@ -298,6 +308,13 @@ impl CableChain {
         self.x.copy_from_slice(x);
     }
 
+    /// Moves the moving end to `end` without a step (for a static solve: follow with
+    /// [`CableChain::settle_in`]); the nodes stay where they are, m.
+    pub fn set_end(&mut self, end: &Vector3<f64>) {
+        self.end = *end;
+        self.end_velocity = Vector3::zeros();
+    }
+
     /// The fixed anchor, m.
     pub fn anchor(&self) -> Vector3<f64> {
         self.anchor
@@ -314,6 +331,18 @@ impl CableChain {
     /// (`μ l₀ g / 2`), which the moving body carries as part of its mass.
     pub fn end_force(&self) -> Vector3<f64> {
         self.end_force
+    }
+
+    /// The smallest segment tension at the current positions (elastic part), N: zero
+    /// when a segment is slack.
+    pub fn min_tension(&self) -> f64 {
+        let s = &self.spec;
+        (0..=s.nodes)
+            .map(|j| {
+                let d = self.point(&self.x, j + 1, &self.end) - self.point(&self.x, j, &self.end);
+                strain(s.ea, s.segment(), d.norm()).1
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Work done on the chain by the moving end since the start, J.
@@ -416,7 +445,18 @@ impl CableChain {
     /// ends where they are, by Newton's method from the current positions; the velocities
     /// are zeroed and [`CableChain::end_force`] becomes the static end force.
     pub fn settle(&mut self) -> Result<(), ChainError> {
+        self.settle_in(&Vector3::zeros())
+    }
+
+    /// As [`CableChain::settle`], in a steady wind `wind` (m/s): the nodes also carry the
+    /// drag of the still cable, `½ ρ C_d D ℓ |w_n| w_n` per segment shared by its two ends,
+    /// and [`CableChain::end_force`] includes the moving end's share. Newton's method with
+    /// the elastic tangent stiffness only (the drag's dependence on the shape is left out
+    /// of the Jacobian: linear convergence, at a rate of the drag over the tension).
+    pub fn settle_in(&mut self, wind: &Vector3<f64>) -> Result<(), ChainError> {
         let n = self.spec.nodes;
+        let drag_k = 0.5 * self.spec.air_density * self.spec.drag_coefficient * self.spec.diameter;
+        let windy = drag_k > 0.0 && wind.norm_squared() > 0.0;
         let m = self.spec.node_mass();
         let weight = (m * self.spec.gravity.norm()).max(f64::MIN_POSITIVE);
         let mut last = f64::INFINITY;
@@ -435,12 +475,17 @@ impl CableChain {
                 let f = -d / l * strain(self.spec.ea, self.spec.segment(), l).1;
                 let k = self.stiffness(&d);
                 tension = tension.max(f.norm());
+                let drag = if windy {
+                    still_drag(drag_k, &d, wind)
+                } else {
+                    Vector3::zeros()
+                };
                 if j >= 1 {
-                    self.res[j - 1] -= f;
+                    self.res[j - 1] += drag - f;
                     self.diag[j - 1] += k;
                 }
                 if j < n {
-                    self.res[j] += f;
+                    self.res[j] += drag + f;
                     self.diag[j] += k;
                 }
                 self.off[j] = -k;
@@ -454,6 +499,10 @@ impl CableChain {
             if worst <= tol || (worst <= 1e3 * tol && worst > 0.5 * last) {
                 self.v.iter_mut().for_each(|v| *v = Vector3::zeros());
                 self.end_force = self.static_end_force();
+                if windy {
+                    let d = self.end - self.x[n - 1];
+                    self.end_force += still_drag(drag_k, &d, wind);
+                }
                 return Ok(());
             }
             last = worst;
@@ -668,11 +717,40 @@ impl CableChain {
     /// The tangent stiffness matrix of the interior nodes (`3N × 3N`, ends held) at the
     /// current positions, N/m: the linearization for modal analysis (not for the steps).
     pub fn stiffness_matrix(&self) -> DMatrix<f64> {
+        self.assembled(|c, d| c.stiffness(d))
+    }
+
+    /// The Kelvin–Voigt damper's matrix of the interior nodes (`3N × 3N`, ends held) at
+    /// the current positions, `EA β / l₀ t tᵀ` per taut segment, N·s/m.
+    pub fn damping_matrix(&self) -> DMatrix<f64> {
+        self.assembled(|c, d| c.damper(d))
+    }
+
+    /// The stiffness and damper blocks of the last segment (the one that meets the moving
+    /// end) at the current positions: the end's force changes by `−K (δx_end − δx_N)` and
+    /// `−C (δv_end − δv_N)`, N/m and N·s/m.
+    pub fn end_blocks(&self) -> (Matrix3<f64>, Matrix3<f64>) {
+        let d = self.end - self.x[self.spec.nodes - 1];
+        (self.stiffness(&d), self.damper(&d))
+    }
+
+    /// The damper block of a segment with end-to-end vector `d`.
+    fn damper(&self, d: &Vector3<f64>) -> Matrix3<f64> {
+        let s = &self.spec;
+        let l = d.norm();
+        if s.damping <= 0.0 || l <= s.segment() {
+            return Matrix3::zeros();
+        }
+        let t = d / l;
+        t * t.transpose() * (s.ea * s.damping / s.segment())
+    }
+
+    fn assembled(&self, block: impl Fn(&Self, &Vector3<f64>) -> Matrix3<f64>) -> DMatrix<f64> {
         let n = self.spec.nodes;
         let mut k = DMatrix::zeros(3 * n, 3 * n);
         for j in 0..=n {
             let d = self.point(&self.x, j + 1, &self.end) - self.point(&self.x, j, &self.end);
-            let b = self.stiffness(&d);
+            let b = block(self, &d);
             let idx = [j.checked_sub(1), (j < n).then_some(j)];
             for a in idx.iter().flatten() {
                 for c in idx.iter().flatten() {

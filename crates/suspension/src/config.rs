@@ -118,6 +118,81 @@ pub struct CableSpec {
     pub mass_per_length: f64,
     /// Tension at the car at the design position (stabilizing cables only), N.
     pub pretension: Option<f64>,
+    /// Diameter exposed to the wind, m (the drag on a moving cable,
+    /// `[cable_dynamics] model = "chain"`; 0: no drag on this cable).
+    #[serde(default)]
+    pub diameter: f64,
+}
+
+/// How the cables move.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum CableModel {
+    /// Quasi-static elastic catenaries: the cables' weight loads the car, their inertia
+    /// is neglected (fast: one catenary solve per cable and evaluation).
+    #[default]
+    QuasiStatic,
+    /// Lumped-mass chains ([`crate::cable_chain`]) with their own inertia, axial damping
+    /// and wind drag, coupled to the car step by step.
+    Chain,
+}
+
+impl CableModel {
+    /// The name a scenario file spells.
+    pub fn name(&self) -> &'static str {
+        match self {
+            CableModel::QuasiStatic => "quasi-static",
+            CableModel::Chain => "chain",
+        }
+    }
+}
+
+/// `[cable_dynamics]`: the cable model (optional section; default quasi-static).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CableDynamicsSpec {
+    /// `quasi-static` or `chain`.
+    #[serde(default)]
+    pub model: CableModel,
+    /// Interior nodes per cable of the chain model.
+    #[serde(default = "default_chain_nodes")]
+    pub nodes: usize,
+    /// Drag coefficient of the cross flow on a cable (a stranded rope: about 1.2).
+    #[serde(default = "default_cable_cd")]
+    pub drag_coefficient: f64,
+}
+
+fn default_chain_nodes() -> usize {
+    20
+}
+fn default_cable_cd() -> f64 {
+    1.2
+}
+
+impl Default for CableDynamicsSpec {
+    fn default() -> Self {
+        CableDynamicsSpec {
+            model: CableModel::QuasiStatic,
+            nodes: default_chain_nodes(),
+            drag_coefficient: default_cable_cd(),
+        }
+    }
+}
+
+impl CableDynamicsSpec {
+    /// Checks the section.
+    pub fn validate(&self) -> Result<(), SuspensionError> {
+        if self.nodes < 2 || self.nodes > CHAIN_NODES {
+            return Err(invalid(
+                "cable_dynamics.nodes",
+                self.nodes as f64,
+                &format!("must be a whole number from 2 to {CHAIN_NODES}"),
+            ));
+        }
+        non_negative("cable_dynamics.drag_coefficient", self.drag_coefficient)?;
+        at_most("cable_dynamics.drag_coefficient", self.drag_coefficient, 10.0)?;
+        Ok(())
+    }
 }
 
 /// `[wind]`.
@@ -388,6 +463,8 @@ pub struct Scenario {
     pub legs: LegsSpec,
     /// Cables.
     pub cables: Vec<CableSpec>,
+    /// How the cables move (quasi-static catenaries or lumped-mass chains).
+    pub cable_dynamics: CableDynamicsSpec,
     /// Wind.
     pub wind: WindSpec,
     /// Sensing.
@@ -487,6 +564,10 @@ pub mod limits {
     pub const FORCE: f64 = 1e10;
     /// Largest number of cables.
     pub const CABLES: usize = 64;
+    /// Most interior nodes per cable of the chain model.
+    pub const CHAIN_NODES: usize = 1000;
+    /// Largest cable diameter, m.
+    pub const CABLE_DIAMETER: f64 = 10.0;
     /// Largest mean wind speed, m/s.
     pub const WIND_SPEED: f64 = 100.0;
     /// Largest frequency of the base motion, Hz.
@@ -608,6 +689,8 @@ impl CableSpec {
         at_most(&f("ea"), self.ea, EA)?;
         non_negative(&f("mass_per_length"), self.mass_per_length)?;
         at_most(&f("mass_per_length"), self.mass_per_length, MASS_PER_LENGTH)?;
+        non_negative(&f("diameter"), self.diameter)?;
+        at_most(&f("diameter"), self.diameter, CABLE_DIAMETER)?;
         match (self.kind, self.pretension) {
             (CableKind::Stabilizing, Some(t)) => {
                 positive(&f("pretension"), t)?;
@@ -867,6 +950,16 @@ impl Scenario {
         }
         for (i, c) in self.cables.iter().enumerate() {
             c.validate(i)?;
+        }
+        self.cable_dynamics.validate()?;
+        if self.cable_dynamics.model == CableModel::Chain {
+            if let Some(i) = self.cables.iter().position(|c| c.mass_per_length <= 0.0) {
+                return Err(invalid(
+                    &format!("cables[{i}].mass_per_length"),
+                    self.cables[i].mass_per_length,
+                    "must be > 0 with cable_dynamics.model = \"chain\" (a chain's nodes carry the cable's mass)",
+                ));
+            }
         }
         self.wind.validate()?;
         self.sensor.validate()?;

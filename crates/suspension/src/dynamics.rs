@@ -117,6 +117,11 @@ pub fn assemble(
         add_wrench(&mut f, 0, &fw, &nw);
         power += st.damping_power;
     }
+    for pl in &model.point_loads {
+        let (fw, nw) = car.wrench_of(&pl.attachment, &pl.force);
+        add_wrench(&mut f, 0, &fw, &nw);
+        power += pl.force.dot(&car.point_velocity(&pl.attachment));
+    }
     let mut lengths = [0.0; 6];
     let mut rates = [0.0; 6];
     for (i, leg) in model.legs.iter().enumerate() {

@@ -13,7 +13,8 @@
 //! * [`cable`] (elastic catenaries, [`catenary`], cut by [`cable_design`]), [`wind`], [`sensor`], [`estimate`], [`controller`]: the environment, the
 //!   sensing and the controllers `none`, `pd`, `pd-predict`, `kalman`.
 //! * [`cable_chain`]: a cable with mass that moves (lumped masses, tension-only
-//!   Kelvin–Voigt segments, drag), validated on its own and not yet coupled to the car.
+//!   Kelvin–Voigt segments, drag); [`chain_coupling`] hangs the car from one per cable
+//!   (`[cable_dynamics] model = "chain"`), with the coupled statics and modes.
 //! * [`sim::simulate`]: a run with its [`metrics::Summary`] and time series.
 //!
 //! ```
@@ -35,6 +36,7 @@
 //!     mount: get("mount").try_into().unwrap(),
 //!     legs: get("legs").try_into().unwrap(),
 //!     cables: get("cables").try_into().unwrap(),
+//!     cable_dynamics: Default::default(),
 //!     wind: get("wind").try_into().unwrap(),
 //!     sensor: get("sensor").try_into().unwrap(),
 //!     actuator: get("actuator").try_into().unwrap(),
@@ -55,6 +57,7 @@
 pub mod body;
 pub mod cable;
 pub mod cable_chain;
+pub mod chain_coupling;
 pub mod catenary;
 pub mod dynamics;
 pub mod error;

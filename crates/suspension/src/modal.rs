@@ -28,7 +28,8 @@ pub struct Modes {
     pub shapes: [SVector<f64, 6>; 6],
 }
 
-type M6 = SMatrix<f64, 6, 6>;
+/// 6×6 matrix in the car's coordinates.
+pub type M6 = SMatrix<f64, 6, 6>;
 type V6 = SVector<f64, 6>;
 
 /// `H`: reduced velocities of car and platform from the car's `[ṙ; ω']`.
@@ -82,13 +83,15 @@ fn generalized_force(
     Some(rigid_map(&c.pose(), &p.pose()).transpose() * a.f)
 }
 
-/// Modes of the locked system about the equilibrium `(car, platform)` in a steady `wind`.
-pub fn modes(
+/// The locked system's mass, stiffness and damping matrices in the car's six
+/// coordinates `[δr; δθ']` about `(car, platform)` in a steady `wind` (the stiffness
+/// symmetrized), for [`crate::chain_coupling`]'s coupled modes.
+pub fn rigid_matrices(
     model: &Model,
     car: &Isometry3<f64>,
     plat: &Isometry3<f64>,
     wind: &Vector3<f64>,
-) -> Result<Modes, SuspensionError> {
+) -> Result<(M6, M6, M6), SuspensionError> {
     let fail = |w: &str| SuspensionError::Linearization(w.to_string());
     let (c0, p0) = displaced(car, plat, &V6::zeros(), &V6::zeros());
     let a = assemble(model, &c0.snapshot(), &p0.snapshot(), &[0.0; 6], wind)
@@ -118,6 +121,18 @@ pub fn modes(
         c6.set_column(j, &(difference(dv)? * 2.0 - difference(2.0 * dv)?));
     }
     let k6 = (k6 + k6.transpose()) * 0.5;
+    Ok((m6, k6, c6))
+}
+
+/// Modes of the locked system about the equilibrium `(car, platform)` in a steady `wind`.
+pub fn modes(
+    model: &Model,
+    car: &Isometry3<f64>,
+    plat: &Isometry3<f64>,
+    wind: &Vector3<f64>,
+) -> Result<Modes, SuspensionError> {
+    let fail = |w: &str| SuspensionError::Linearization(w.to_string());
+    let (m6, k6, c6) = rigid_matrices(model, car, plat, wind)?;
     let l = m6
         .cholesky()
         .ok_or_else(|| fail("mass matrix not positive definite"))?

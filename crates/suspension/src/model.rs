@@ -69,6 +69,19 @@ pub struct Model {
     pub end_stops: Option<EndStops>,
     /// Friction in the actuators (none when both coefficients are zero).
     pub friction: Option<Friction>,
+    /// Forces held constant over an evaluation at points of the car (the moving cables'
+    /// end forces, [`crate::chain_coupling`]); their power is counted with the
+    /// non-conservative work.
+    pub point_loads: Vec<PointLoad>,
+}
+
+/// A global force applied at a point of the car.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLoad {
+    /// The point, car body frame, m.
+    pub attachment: Vector3<f64>,
+    /// The force, global, N.
+    pub force: Vector3<f64>,
 }
 
 /// Speed over which the Coulomb friction of the actuators is smoothed, m/s: the 5 ms

@@ -65,6 +65,22 @@ impl RunMonitor {
         tmin
     }
 
+    /// The cables' smallest tensions (one per cable, e.g. along a moving chain); returns
+    /// the smallest, N.
+    pub fn tensions(&mut self, tensions: impl Iterator<Item = f64>) -> f64 {
+        let mut tmin = f64::INFINITY;
+        for (tension, taut) in tensions.zip(self.taut.iter_mut()) {
+            tmin = tmin.min(tension);
+            let now_taut = tension > 0.0;
+            if *taut && !now_taut {
+                self.slack_events += 1;
+            }
+            *taut = now_taut;
+        }
+        self.min_tension = self.min_tension.min(tmin);
+        tmin
+    }
+
     /// Actuator lengths (against their nominal values) and forces.
     pub fn legs(&mut self, lengths: &[f64; 6], nominal: &[f64; 6], forces: &[f64; 6]) {
         for ((l, l0), f) in lengths.iter().zip(nominal).zip(forces) {

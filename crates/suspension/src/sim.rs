@@ -8,6 +8,9 @@
 //! mean wind: with locked legs for `none`, with ring 2 on its target otherwise.
 
 use crate::build::System;
+use crate::cable_chain::CableChain;
+use crate::chain_coupling::{coupled_equilibrium, settle_at};
+use crate::model::Model;
 use crate::config::ControllerKind;
 use crate::controller::FixNoise;
 use crate::controller::{Controller, EstimatorSettings, ServoGains};
@@ -127,6 +130,34 @@ fn angle_deg(a: &Isometry3<f64>, b: &Isometry3<f64>) -> ([f64; 3], [f64; 3], f64
     ([dp.x, dp.y, dp.z], [dr.x, dr.y, dr.z], dp.norm(), dr.norm())
 }
 
+/// One control period of the car on moving cables ([`crate::chain_coupling`]): a
+/// predictor step of the car with the chains' last end forces, the chains' steps to the
+/// predicted attachment points, the car's step again with their new end forces.
+#[allow(clippy::too_many_arguments)]
+fn step_with_chains(
+    mech: &mut Model,
+    chains: &mut [CableChain],
+    state: &State,
+    t: f64,
+    h: f64,
+    act: &crate::dynamics::Actuation,
+    wind: &WindField,
+    drive: &Drive,
+) -> Result<(State, crate::integrator::StepReport), SuspensionError> {
+    let (pred, _) = step(mech, state, t, h, act, wind, drive)?;
+    let ps = pred.car.snapshot();
+    let wm = wind.velocity(t + 0.5 * h);
+    for (i, (ch, pl)) in chains.iter_mut().zip(mech.point_loads.iter_mut()).enumerate() {
+        ch.step(h, &ps.point(&pl.attachment), &wm)
+            .map_err(|e| SuspensionError::Diverged {
+                time: t + h,
+                why: format!("cable {}: {e}", i + 1),
+            })?;
+        pl.force = ch.end_force();
+    }
+    step(mech, state, t, h, act, wind, drive)
+}
+
 /// Runs a scenario; `progress` is told the simulated fraction done now and then.
 pub fn simulate(
     sys: &System,
@@ -172,6 +203,11 @@ pub fn simulate_probe(
     };
     let drive = drive_of(sys);
     let locked = opts.controller == ControllerKind::None;
+    // The mechanics the integrator steps: the scenario's model, or with moving cables
+    // the car's model whose point loads are the chains' end forces (allocated once).
+    let chain_sys = sys.chains.as_ref();
+    let mut chains: Vec<CableChain> = chain_sys.map(|c| c.chains.clone()).unwrap_or_default();
+    let mut mech: Model = chain_sys.map_or_else(|| sys.model.clone(), |c| c.model.clone());
     let mut state = match &drive {
         Drive::Suspended => {
             let hold = if locked {
@@ -179,13 +215,26 @@ pub fn simulate_probe(
             } else {
                 Hold::Ring2(sys.target)
             };
-            let eq = equilibrium(
-                model,
-                &sys.design.car,
-                &sys.design.platform,
-                &hold,
-                &wind.mean(),
-            )?;
+            let eq = match chain_sys {
+                None => equilibrium(
+                    model,
+                    &sys.design.car,
+                    &sys.design.platform,
+                    &hold,
+                    &wind.mean(),
+                )?,
+                Some(c) => {
+                    let mut statics = c.statics.clone();
+                    coupled_equilibrium(
+                        &mut statics,
+                        &mut chains,
+                        &c.design.car,
+                        &c.design.platform,
+                        &hold,
+                        &wind.mean(),
+                    )?
+                }
+            };
             State {
                 car: crate::body::BodyState::at_rest(&eq.car),
                 platform: crate::body::BodyState::at_rest(&eq.platform),
@@ -208,6 +257,12 @@ pub fn simulate_probe(
             }
         }
     };
+    if let (Some(c), Drive::Prescribed(_)) = (chain_sys, &drive) {
+        settle_at(&c.statics, &mut chains, &state.car.pose(), &wind.mean())?;
+    }
+    for (pl, ch) in mech.point_loads.iter_mut().zip(&chains) {
+        pl.force = ch.end_force();
+    }
     let sensor_spec = &scn.sensor;
     let mut sensor = BaseSensor::new(
         sensor_spec.rate_hz,
@@ -342,9 +397,10 @@ pub fn simulate_probe(
     let out_every = ((scn.control.rate_hz / scn.simulation.output_rate_hz).round() as usize).max(1);
     let mut records = Vec::with_capacity(steps / out_every + 2);
     let energy_applies = matches!(drive, Drive::Suspended);
-    let e0 = mechanical_energy(model, &state)
+    let e0 = mechanical_energy(&mech, &state)
         .map(|(k, p)| k + p)
-        .unwrap_or(0.0);
+        .unwrap_or(0.0)
+        + chains.iter().map(CableChain::energy).sum::<f64>();
     let mut monitor = RunMonitor::new(model.cables.len(), e0);
     let report_every = (steps / 100).max(1);
     let mut legs_acc = [crate::metrics::LegAccumulator::default(); 6];
@@ -388,7 +444,11 @@ pub fn simulate_probe(
             delayed.push_back(act);
             act = delayed.pop_front().unwrap_or(act);
         }
-        let (next, rep) = step(model, &state, t, h, &act, &wind, &drive)?;
+        let (next, rep) = if chains.is_empty() {
+            step(&mech, &state, t, h, &act, &wind, &drive)?
+        } else {
+            step_with_chains(&mut mech, &mut chains, &state, t, h, &act, &wind, &drive)?
+        };
         if let Some(unit) = &mut imu {
             unit.sample(
                 t,
@@ -404,7 +464,11 @@ pub fn simulate_probe(
         let tn = t + h;
         let (cs, ps) = (state.car.snapshot(), state.platform.snapshot());
         monitor.drift = monitor.drift.max(rep.length_drift);
-        let tmin = monitor.cables(model, &cs);
+        let tmin = if chains.is_empty() {
+            monitor.cables(model, &cs)
+        } else {
+            monitor.tensions(chains.iter().map(CableChain::min_tension))
+        };
         let lengths_before = enc_true;
         let lengths = model.leg_lengths(&cs, &ps);
         monitor.legs(&lengths, &sys.nominal_lengths, &rep.leg_forces);
@@ -420,8 +484,13 @@ pub fn simulate_probe(
             workspace.observe(&model.geometry, tn, &needed);
         }
         if energy_applies && ((k + 1) % scn.simulation.energy_every == 0 || k + 1 == steps) {
-            if let Some((kin, pot)) = mechanical_energy(model, &state) {
-                monitor.energy(kin, pot, state.work);
+            if let Some((kin, pot)) = mechanical_energy(&mech, &state) {
+                let (mut e, mut w) = (0.0, 0.0);
+                for ch in &chains {
+                    e += ch.energy();
+                    w += ch.work_end() + ch.work_nc();
+                }
+                monitor.energy(kin, pot + e, state.work + w);
             }
         }
         // A probe run exchanges micro-joules: its energy residual is rounding, not a check.
@@ -475,7 +544,7 @@ pub fn simulate_probe(
         sizing: crate::metrics::Sizing::of(&leg_metrics),
         legs: leg_metrics,
         workspace: workspace.metrics(),
-        lowest_natural_frequency_hz: sys.modes.frequencies[0],
+        lowest_natural_frequency_hz: sys.lowest_frequency(),
         energy_drift_relative: energy_applies.then(|| monitor.energy_drift()),
         max_constraint_drift_m: monitor.drift,
         seed: opts.seed,

@@ -46,6 +46,10 @@ pub fn reference() -> Scenario {
         mount: section(&t, "mount"),
         legs: section(&t, "legs"),
         cables: section(&t, "cables"),
+        cable_dynamics: t
+            .get("cable_dynamics")
+            .map(|v| v.clone().try_into().expect("[cable_dynamics]"))
+            .unwrap_or_default(),
         wind: section(&t, "wind"),
         sensor: section(&t, "sensor"),
         actuator: section(&t, "actuator"),
