@@ -48,11 +48,11 @@ use crate::error::SuspensionError;
 use crate::modal::rigid_matrices;
 use crate::model::{Model, PointLoad};
 use crate::statics::{equilibrium, Equilibrium, Hold};
-use nalgebra::{DMatrix, Isometry3, Matrix3, SMatrix, Vector3};
+use nalgebra::{DMatrix, Isometry3, Matrix3, SMatrix, SVector, Vector3};
 use stewart_multibody::euler::skew;
 
 /// How many of the coupled modes a system keeps.
-pub const KEPT_MODES: usize = 24;
+pub const KEPT_MODES: usize = 60;
 
 /// The lowest modes of the car coupled to its moving cables (legs locked).
 #[derive(Clone, Debug, PartialEq)]
@@ -65,6 +65,8 @@ pub struct CoupledModes {
     /// The car's share of each mode's kinetic energy (car, legs and platform riding
     /// rigidly with it, and the end half segments), 0–1.
     pub cabin_share: Vec<f64>,
+    /// The car's part of each mode shape `[δr; δθ']` (the whole shape mass-normalized).
+    pub cabin_shapes: Vec<SVector<f64, 6>>,
 }
 
 impl CoupledModes {
@@ -315,6 +317,7 @@ pub fn coupled_modes(
         frequencies: Vec::with_capacity(kept),
         damping: Vec::with_capacity(kept),
         cabin_share: Vec::with_capacity(kept),
+        cabin_shapes: Vec::with_capacity(kept),
     };
     for (n, &i) in order.iter().take(kept).enumerate() {
         let lam = eig.eigenvalues[i];
@@ -330,6 +333,7 @@ pub fn coupled_modes(
         out.frequencies.push(w / (2.0 * std::f64::consts::PI));
         out.damping.push(phi.dot(&(&c * &phi)) / (2.0 * w));
         out.cabin_share.push(y.rows(0, 6).norm_squared());
+        out.cabin_shapes.push(phi.fixed_rows::<6>(0).into_owned());
     }
     Ok(out)
 }

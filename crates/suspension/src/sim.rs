@@ -278,6 +278,13 @@ pub fn simulate_probe(
         state.car.omega += Vector3::new(0.3 * d, -0.2 * d, 0.4 * d);
         state.car.velocity += Vector3::new(-0.4 * d, 0.6 * d, 0.2 * d);
     }
+    if !chains.is_empty() {
+        // The perturbed car takes its cables' ends along (their last segments stretch).
+        let cs = state.car.snapshot();
+        for (ch, pl) in chains.iter_mut().zip(&mech.point_loads) {
+            ch.set_end(&cs.point(&pl.attachment));
+        }
+    }
     let car0 = state.car.pose();
     let past: Vec<PoseSample> = (0..=scn.control.prediction_window)
         .rev()

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use serde_json::json;
 use std::path::PathBuf;
 use stewart_suspension::build::{build, System};
-use stewart_suspension::config::ControllerKind;
+use stewart_suspension::config::{CableModel, ControllerKind};
 use stewart_suspension::sim::{simulate, Run, RunOptions};
 use stewart_suspension::SuspensionError;
 
@@ -44,6 +44,13 @@ pub struct CommonArgs {
     /// 40 s noise-free runs per controller).
     #[arg(long)]
     stability: bool,
+    /// Cable model: quasi-static (elastic catenaries) or chain (lumped masses that
+    /// move; default: the scenario's `[cable_dynamics] model`).
+    #[arg(long)]
+    cables: Option<String>,
+    /// Interior nodes per cable of the chain model (default: the scenario's).
+    #[arg(long)]
+    cable_nodes: Option<usize>,
 }
 
 /// Arguments of `stewart suspension`.
@@ -124,6 +131,25 @@ fn prepare(c: &CommonArgs) -> CliResult<(System, scenario_file::Loaded, RunOptio
     let mut loaded = load_scenario(c.scenario.as_deref(), c.duration)?;
     let seed = c.seed.unwrap_or(loaded.scenario.simulation.seed);
     loaded.scenario.simulation.seed = seed;
+    if let Some(m) = &c.cables {
+        loaded.scenario.cable_dynamics.model = match m.as_str() {
+            "quasi-static" => CableModel::QuasiStatic,
+            "chain" => CableModel::Chain,
+            other => {
+                return Err(CliError::input(format!(
+                    "--cables = {other:?} must be quasi-static or chain"
+                )))
+            }
+        };
+    }
+    if let Some(n) = c.cable_nodes {
+        loaded.scenario.cable_dynamics.nodes = n;
+        loaded
+            .scenario
+            .cable_dynamics
+            .validate()
+            .map_err(|e| CliError::input(format!("--cable-nodes: {e}")))?;
+    }
     let sys = build(&loaded.scenario).map_err(|e| library_error(&loaded.origin, e))?;
     let base = RunOptionsBase {
         duration: loaded.scenario.simulation.duration_s,
@@ -192,8 +218,68 @@ fn summary_json(name: &str, sys: &System, run: &Run) -> serde_json::Value {
             json!(sys.modes.frequencies),
         );
         map.insert("modal_damping_ratios".into(), json!(sys.modes.damping));
+        map.insert("modes".into(), modes_json(sys));
     }
     v
+}
+
+/// Share of the car's kinetic energy from which a coupled mode counts as a cabin–cable
+/// mode (below it the cables swing on their own).
+const CABIN_MODE_SHARE: f64 = 0.05;
+
+/// The modes of the cable model the runs use: `cable_model`, `frequencies_hz`,
+/// `damping_ratios`, `cabin_share` (the car's share of each mode's kinetic energy) and
+/// `lowest_cabin_mode_hz` (the lowest with at least 5 % of it on the car).
+fn modes_json(sys: &System) -> serde_json::Value {
+    match &sys.chains {
+        None => json!({
+            "cable_model": "quasi-static",
+            "frequencies_hz": sys.modes.frequencies,
+            "damping_ratios": sys.modes.damping,
+            "cabin_share": vec![1.0; 6],
+            "lowest_cabin_mode_hz": sys.modes.frequencies[0],
+        }),
+        Some(c) => json!({
+            "cable_model": "chain",
+            "nodes": sys.scenario.cable_dynamics.nodes,
+            "frequencies_hz": c.modes.frequencies,
+            "damping_ratios": c.modes.damping,
+            "cabin_share": c.modes.cabin_share,
+            "lowest_cabin_mode_hz": c.modes.lowest_cabin_mode(CABIN_MODE_SHARE).map(|m| m.0),
+        }),
+    }
+}
+
+/// The modes of the cable model, one line of text.
+fn modes_line(sys: &System) -> String {
+    match &sys.chains {
+        None => format!(
+            "cables quasi-static; modes (legs locked) {} Hz\n",
+            sys.modes
+                .frequencies
+                .iter()
+                .map(|f| format!("{f:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Some(c) => {
+            let cabin: Vec<String> = c
+                .modes
+                .frequencies
+                .iter()
+                .zip(&c.modes.cabin_share)
+                .filter(|(_, s)| **s >= CABIN_MODE_SHARE)
+                .take(8)
+                .map(|(f, s)| format!("{f:.3} ({:.0} %)", s * 100.0))
+                .collect();
+            format!(
+                "cables chain ({} nodes each); lowest coupled mode {:.3} Hz; cabin-cable modes (car's share of the energy) {} Hz\n",
+                sys.scenario.cable_dynamics.nodes,
+                sys.lowest_frequency(),
+                cabin.join(", ")
+            )
+        }
+    }
 }
 
 fn single(c: &CommonArgs, controller: Option<&str>) -> CliResult {
@@ -308,7 +394,8 @@ fn compare(c: &CommonArgs) -> CliResult {
         "scenario": loaded.name,
         "seed": base.seed,
         "duration_s": pairs.first().map(|(_, r)| r.summary.duration_s).unwrap_or(0.0),
-        "lowest_natural_frequency_hz": sys.modes.frequencies[0],
+        "lowest_natural_frequency_hz": sys.lowest_frequency(),
+        "modes": modes_json(&sys),
         "controllers": summaries,
     });
     let runs: Vec<Run> = pairs.iter().map(|(_, r)| r.clone()).collect();
@@ -441,8 +528,9 @@ fn table(name: &str, sys: &System, runs: &[&Run]) -> String {
         "scenario {name}: {} s, seed {}, lowest natural frequency {:.3} Hz",
         stewart_kinematics::fmt::number(first.map(|s| s.duration_s).unwrap_or(0.0)),
         first.map(|s| s.seed).unwrap_or(0),
-        sys.modes.frequencies[0]
+        sys.lowest_frequency()
     );
+    out.push_str(&modes_line(sys));
     let _ = writeln!(
         out,
         "{:<11} {:>10} {:>10} {:>10} {:>10} | {:>11} {:>11} {:>11} {:>11} | {:>5} {:>11} {:>9}",
