@@ -413,3 +413,76 @@ fn envelope_bad_lists_are_input_errors() {
         "--latencies: item 1 = -1 must be in [0, 2] s",
     );
 }
+
+#[test]
+fn moving_cables_run_and_report_their_coupled_modes() {
+    let v = json_of(&[
+        "suspension",
+        "--cables",
+        "chain",
+        "--cable-nodes",
+        "6",
+        "--duration",
+        "1",
+        "--controller",
+        "none",
+        "--json",
+    ]);
+    check_summary(&v);
+    assert_eq!(v["modes"]["cable_model"], "chain");
+    assert_eq!(v["modes"]["nodes"], 6);
+    let f: Vec<f64> = v["modes"]["frequencies_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(f.len() >= 12 && f.windows(2).all(|w| w[0] <= w[1]), "{f:?}");
+    // The cables' own first modes (a taut string, √(T/μ)/2L ≈ 0.1 Hz) come first.
+    assert!((0.05..0.15).contains(&f[0]), "{f:?}");
+    assert_eq!(number(&v, &["lowest_natural_frequency_hz"]), f[0]);
+    assert!(number(&v, &["energy_drift_relative"]) < 1e-6);
+    let q = json_of(&["suspension", "--duration", "1", "--controller", "none", "--json"]);
+    assert_eq!(q["modes"]["cable_model"], "quasi-static");
+    assert_eq!(q["modes"]["frequencies_hz"], q["natural_frequencies_hz"]);
+}
+
+#[test]
+fn bad_cable_models_are_one_clear_line_with_exit_2() {
+    one_line_error(
+        &["suspension", "--cables", "elastic"],
+        2,
+        "--cables = \"elastic\" must be quasi-static or chain",
+    );
+    one_line_error(
+        &["suspension", "--cables", "chain", "--cable-nodes", "1"],
+        2,
+        "cable_dynamics.nodes = 1 must be a whole number from 2 to 1000",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let builtin = include_str!("../../../scenarios/fast-feed.toml");
+    let bad = dir.path().join("bad.toml");
+    fs::write(
+        &bad,
+        builtin.replace("model = \"quasi-static\"", "model = \"rigid\""),
+    )
+    .unwrap();
+    one_line_error(
+        &["suspension", "--scenario", bad.to_str().unwrap()],
+        2,
+        "cable_dynamics.model",
+    );
+    let weightless = dir.path().join("weightless.toml");
+    fs::write(
+        &weightless,
+        builtin
+            .replace("model = \"quasi-static\"", "model = \"chain\"")
+            .replacen("mass_per_length = 1.3", "mass_per_length = 0.0", 1),
+    )
+    .unwrap();
+    one_line_error(
+        &["suspension", "--scenario", weightless.to_str().unwrap()],
+        2,
+        "cables[8].mass_per_length = 0 must be > 0 with cable_dynamics.model = \"chain\"",
+    );
+}

@@ -1,7 +1,8 @@
 //! Speed of the suspension simulation: one control period (one RK4 step, four
 //! evaluations of the 14-body dynamics) with heavy and with massless legs, and a 10 s run
-//! of the reference scenario. 600 s of simulated time at the 200 Hz control rate is
-//! 120 000 steps.
+//! of the reference scenario; with moving cables, one step of a 20-node suspension cable
+//! chain and a 2 s run of the reference scenario on chains (`fused`). 600 s of simulated
+//! time at the 200 Hz control rate is 120 000 steps.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -9,7 +10,8 @@ mod common;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use stewart_suspension::body::BodyState;
-use stewart_suspension::config::ControllerKind;
+use nalgebra::Vector3;
+use stewart_suspension::config::{CableModel, ControllerKind};
 use stewart_suspension::dynamics::{Actuation, Drive};
 use stewart_suspension::integrator::step;
 use stewart_suspension::sim::{simulate, wind_field, RunOptions};
@@ -66,5 +68,34 @@ fn run(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, steps, run);
+fn chains(c: &mut Criterion) {
+    let mut s = common::reference();
+    s.cable_dynamics.model = CableModel::Chain;
+    let sys = common::system(&s);
+    let cs = sys.chains.as_ref().unwrap();
+    let chain = cs.chains[0].clone();
+    let end = chain.end() + Vector3::new(0.001, 0.0005, -0.0002);
+    let wind = Vector3::new(17.3, 10.0, 0.0);
+    c.bench_function("chain step, 20 nodes", |b| {
+        b.iter_batched_ref(
+            || chain.clone(),
+            |ch| ch.step(0.005, black_box(&end), &wind).unwrap(),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    let opts = RunOptions {
+        controller: ControllerKind::Fused,
+        duration: 2.0,
+        seed: 1,
+        settle: 0.0,
+    };
+    let mut g = c.benchmark_group("simulate");
+    g.sample_size(10);
+    g.bench_function("fast-feed on chains 2 s fused", |b| {
+        b.iter(|| simulate(&sys, &opts, &mut |_| {}).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, steps, run, chains);
 criterion_main!(benches);

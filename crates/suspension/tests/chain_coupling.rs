@@ -169,6 +169,7 @@ fn explore() {
     let sys = common::system(&s);
     println!("build {:?}", t0.elapsed());
     println!("qs modes {:?}", sys.modes.frequencies);
+    println!("tensions {:?}", sys.design_tensions);
     if let Some(c) = sys.chains.as_ref() { for i in 0..c.modes.frequencies.len() {
         let p = c.modes.cabin_shapes[i];
         if c.modes.cabin_share[i] > 0.02 || i < 12 { println!("{:2} {:.4} Hz share {:.3} zeta {:.5} car [{:.3} {:.3} {:.3} | {:.3} {:.3} {:.3}]", i, c.modes.frequencies[i], c.modes.cabin_share[i], c.modes.damping[i], p[0]*1e3,p[1]*1e3,p[2]*1e3,p[3]*1e3,p[4]*1e3,p[5]*1e3); }

@@ -254,7 +254,19 @@ pub fn spectrum(path: &Path, run: &Run, sys: &System) -> CliResult<()> {
                 .map(|(a, b)| (*a, *b));
             labelled_line(&mut chart, points, color, format!("{name} displacement"))?;
         }
-        for (n, f) in sys.modes.frequencies.iter().enumerate() {
+        // With moving cables, the cabin–cable modes (at least 5 % of the energy on the car).
+        let freqs: Vec<f64> = match &sys.chains {
+            None => sys.modes.frequencies.to_vec(),
+            Some(c) => c
+                .modes
+                .frequencies
+                .iter()
+                .zip(&c.modes.cabin_share)
+                .filter(|(_, s)| **s >= super::CABIN_MODE_SHARE)
+                .map(|(f, _)| *f)
+                .collect(),
+        };
+        for (n, f) in freqs.iter().enumerate() {
             if *f < 1.0 {
                 let style = BLACK.mix(0.45).stroke_width(1);
                 let series = chart
