@@ -486,3 +486,27 @@ fn bad_cable_models_are_one_clear_line_with_exit_2() {
         "cables[8].mass_per_length = 0 must be > 0 with cable_dynamics.model = \"chain\"",
     );
 }
+
+#[test]
+fn moving_cables_too_coarse_a_step_stop_with_exit_1() {
+    // The staggered coupling holds up to a 33 ms step on fast-feed's chains; at 20 Hz
+    // (50 ms) it diverges and the run stops, naming the cable.
+    let builtin = include_str!("../../../scenarios/fast-feed.toml");
+    let text = builtin
+        .replace("rate_hz = 200.0 ", "rate_hz = 20.0 ")
+        .replace("rate_hz = 100.0", "rate_hz = 20.0");
+    assert_ne!(text, builtin);
+    let file = common::toml_file(&text);
+    let out = stewart()
+        .args(["suspension", "--cables", "chain", "--controller", "none"])
+        .args(["--duration", "10", "--scenario"])
+        .arg(file.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.starts_with("error: ") && err.contains("simulation failed at t = ") && err.contains("cable "),
+        "{err}"
+    );
+}

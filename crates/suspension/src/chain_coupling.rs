@@ -5,9 +5,10 @@
 //! the cable's attachment on the car and its end force a [`PointLoad`] there. The half
 //! segment at the moving end (`μ l₀/2`, which the chain leaves to the body) is added to
 //! the car's mass and, as a point mass at its attachment, to the car's principal moments
-//! (`m (|a|² − a_k²)`); its first moment about the centre of mass is left out (it cancels
-//! for a symmetric layout: 0.4 % of the suspended mass 0.5 m above the centre of mass for
-//! `fast-feed`).
+//! (`m (|a|² − a_k²)`); its first moment about the centre of mass is left out (for
+//! `fast-feed` at 20 nodes, 2.0 t, 6.7 % of the suspended mass, 0.5 m above the centre of
+//! mass: the pendulum moment this drops when the car tilts is about 1 % of its tilt
+//! stiffness, and the layout's symmetry cancels the rest).
 //!
 //! **Coupling: staggered, with a predictor.** Over each control period `h`:
 //!
