@@ -7,7 +7,7 @@ mod common;
 use nalgebra::Vector3;
 use stewart_suspension::build::{build, System};
 use stewart_suspension::config::{CableModel, ControllerKind, Scenario};
-use stewart_suspension::sim::{simulate, simulate_probe, Probe, RunOptions};
+use stewart_suspension::sim::{simulate, RunOptions};
 
 
 /// The reference scenario with moving cables of `nodes` nodes and drag diameters.
@@ -144,42 +144,71 @@ fn chain_model_is_validated() {
     assert!(e.contains("cables[2].diameter"), "{e}");
 }
 
-/// A calibration probe (environment variables select the parameters).
+
 #[test]
-#[ignore]
-fn explore() {
-    let mut s = common::reference();
-    s.cable_dynamics.model = CableModel::Chain;
-    s.cable_dynamics.nodes = std::env::var("NODES").ok().and_then(|v| v.parse().ok()).unwrap_or(20);
-    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
-    for c in &mut s.cables {
-        c.diameter = if c.mass_per_length > 10.0 { 0.056 } else { 0.016 };
-        if c.mass_per_length > 10.0 {
-            if let Some(m) = env("MU") { c.mass_per_length = m; }
-            if let Some(z) = env("TOWER") { c.anchor[2] = z; }
-            if let Some(e) = env("EA") { c.ea = e; }
-        } else if let Some(p) = env("PRE") { c.pretension = Some(p); }
-    }
-    if let Some(w) = env("WIND") { s.wind.mean_speed = w; }
-    if let Some(m) = env("CARMASS") { s.car.mass = m; }
-    if let Some(z) = env("COP") { s.car.center_of_pressure[2] = z; }
-    if std::env::var("QS").is_ok() { s.cable_dynamics.model = CableModel::QuasiStatic; }
-    let ctrl = std::env::var("CTRL").ok().and_then(|n| ControllerKind::from_name(&n)).unwrap_or(ControllerKind::None);
-    let t0 = std::time::Instant::now();
-    let sys = common::system(&s);
-    println!("build {:?}", t0.elapsed());
-    println!("qs modes {:?}", sys.modes.frequencies);
-    println!("tensions {:?}", sys.design_tensions);
-    if let Some(c) = sys.chains.as_ref() { for i in 0..c.modes.frequencies.len() {
-        let p = c.modes.cabin_shapes[i];
-        if c.modes.cabin_share[i] > 0.02 || i < 12 { println!("{:2} {:.4} Hz share {:.3} zeta {:.5} car [{:.3} {:.3} {:.3} | {:.3} {:.3} {:.3}]", i, c.modes.frequencies[i], c.modes.cabin_share[i], c.modes.damping[i], p[0]*1e3,p[1]*1e3,p[2]*1e3,p[3]*1e3,p[4]*1e3,p[5]*1e3); }
-    }
-    }
-    println!("design qs {:?} chain {:?}", sys.design.car.translation.vector, sys.chains.as_ref().map(|c| c.design.car.translation.vector));
-    let dur: f64 = std::env::var("DUR").ok().and_then(|v| v.parse().ok()).unwrap_or(20.0);
-    if dur == 0.0 { return; }
-    let t0 = std::time::Instant::now();
-    let run = simulate(&sys, &RunOptions { controller: ctrl, duration: dur, seed: 1, settle: 0.0 }, &mut |_| {}).unwrap();
-    println!("run {:?}: {:?} drift {:?} tmin {}", t0.elapsed(), run.summary.base, run.summary.energy_drift_relative, run.summary.min_cable_tension_n);
+fn fast_feed_chain_has_its_cabin_cable_modes_in_the_measured_band() {
+    // FAST's measured cabin–cable modes: 0.12–0.2 Hz. The cables' own modes (under 5 %
+    // of the energy on the car) may lie below.
+    let sys = chain_system(&common::parse(common::FAST_FEED_CHAIN));
+    let m = &sys.chains.as_ref().unwrap().modes;
+    let cabin: Vec<f64> = m
+        .frequencies
+        .iter()
+        .zip(&m.cabin_share)
+        .filter(|(_, s)| **s >= 0.05)
+        .map(|(f, _)| *f)
+        .collect();
+    println!("cabin-cable modes {cabin:?}");
+    assert!((0.12..=0.2).contains(&cabin[0]), "{cabin:?}");
+    // Sway (a pair) and heave.
+    assert!(cabin[..3].iter().all(|f| (0.12..=0.2).contains(f)), "{cabin:?}");
+    // The same scenario on quasi-static cables misses them.
+    let mut qs = common::parse(common::FAST_FEED_CHAIN);
+    qs.cable_dynamics.model = CableModel::QuasiStatic;
+    assert!(common::system(&qs).modes.frequencies[0] > 0.25);
 }
 
+#[test]
+#[ignore]
+fn fast_feed_chain_reference_runs() {
+    // 600 s, seed 1 (release, about 3 min): the uncontrolled car moves about 0.5 m and 3°
+    // at peak (the calibration's targets), `fused` meets the 4 mm / 0.1° specification,
+    // no cable goes slack, the energy balance closes.
+    let sys = chain_system(&common::parse(common::FAST_FEED_CHAIN));
+    let run = |controller| {
+        simulate(
+            &sys,
+            &RunOptions {
+                controller,
+                duration: 600.0,
+                seed: 1,
+                settle: 0.0,
+            },
+            &mut |_| {},
+        )
+        .expect("runs")
+        .summary
+    };
+    let none = run(ControllerKind::None);
+    println!("none {:?}", none.base);
+    assert!((0.45..0.55).contains(&none.base.peak_position_m), "{:?}", none.base);
+    assert!((2.7..3.3).contains(&none.base.peak_orientation_deg), "{:?}", none.base);
+    assert!(none.energy_drift_relative.unwrap() < 1e-9);
+    assert_eq!(none.slack_events, 0);
+    let fused = run(ControllerKind::Fused);
+    println!("fused {:?}", fused.platform);
+    assert!(fused.meets_spec, "{:?}", fused.platform);
+    assert!(fused.energy_drift_relative.unwrap() < 1e-4);
+    assert_eq!(fused.slack_events, 0);
+}
+
+#[test]
+#[ignore]
+fn tmp_compare() {
+    let s = chained(common::reference(), 20);
+    println!("{:?}", s.cables.iter().map(|c| c.diameter).collect::<Vec<_>>());
+    println!("{:?}", s.cable_dynamics);
+    let sys = chain_system(&s);
+    let run = simulate(&sys, &RunOptions { controller: ControllerKind::None, duration: 20.0, seed: 1, settle: 0.0 }, &mut |_| {}).unwrap();
+    println!("{:?} {}", run.summary.base, run.summary.min_cable_tension_n);
+}

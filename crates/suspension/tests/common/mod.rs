@@ -21,9 +21,17 @@ fn section<T: serde::de::DeserializeOwned>(t: &toml::Table, key: &str) -> T {
         .unwrap_or_else(|e| panic!("[{key}]: {e}"))
 }
 
+/// The text of `fast-feed-chain`, `fast-feed` recalibrated on moving cables.
+pub const FAST_FEED_CHAIN: &str = include_str!("../../../../scenarios/fast-feed-chain.toml");
+
 /// The `fast-feed` scenario as the library sees it.
 pub fn reference() -> Scenario {
-    let t: toml::Table = FAST_FEED.parse().expect("scenario parses");
+    parse(FAST_FEED)
+}
+
+/// A scenario file's text as the library sees it.
+pub fn parse(text: &str) -> Scenario {
+    let t: toml::Table = text.parse().expect("scenario parses");
     let robot = t["robot"].as_table().unwrap();
     let rings = robot["rings"].as_table().unwrap();
     let act = robot["actuators"].as_table().unwrap();
