@@ -442,7 +442,14 @@ fn moving_cables_run_and_report_their_coupled_modes() {
     assert!((0.05..0.15).contains(&f[0]), "{f:?}");
     assert_eq!(number(&v, &["lowest_natural_frequency_hz"]), f[0]);
     assert!(number(&v, &["energy_drift_relative"]) < 1e-6);
-    let q = json_of(&["suspension", "--duration", "1", "--controller", "none", "--json"]);
+    let q = json_of(&[
+        "suspension",
+        "--duration",
+        "1",
+        "--controller",
+        "none",
+        "--json",
+    ]);
     assert_eq!(q["modes"]["cable_model"], "quasi-static");
     assert_eq!(q["modes"]["frequencies_hz"], q["natural_frequencies_hz"]);
 }
@@ -506,7 +513,9 @@ fn moving_cables_too_coarse_a_step_stop_with_exit_1() {
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(
-        err.starts_with("error: ") && err.contains("simulation failed at t = ") && err.contains("cable "),
+        err.starts_with("error: ")
+            && err.contains("simulation failed at t = ")
+            && err.contains("cable "),
         "{err}"
     );
 }

@@ -24,10 +24,9 @@ use std::path::Path;
 use stewart_kinematics::Geometry;
 use stewart_suspension::cable::CableKind;
 use stewart_suspension::config::{
-    CableDynamicsSpec, CableModel,
-    limits, ActuatorSpec, BaseMotionSpec, CableSpec, CarSpec, ControlSpec, ControllerKind,
-    EnvironmentSpec, ImuSpec, LegsSpec, MountSpec, PlatformSpec, Scenario, SensorSpec,
-    SimulationSpec, TrackerSpec, WindSpec,
+    limits, ActuatorSpec, BaseMotionSpec, CableDynamicsSpec, CableModel, CableSpec, CarSpec,
+    ControlSpec, ControllerKind, EnvironmentSpec, ImuSpec, LegsSpec, MountSpec, PlatformSpec,
+    Scenario, SensorSpec, SimulationSpec, TrackerSpec, WindSpec,
 };
 use stewart_suspension::wind::Spectrum;
 use stewart_suspension::SuspensionError;

@@ -8,9 +8,9 @@
 mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::Vector3;
 use std::hint::black_box;
 use stewart_suspension::body::BodyState;
-use nalgebra::Vector3;
 use stewart_suspension::config::{CableModel, ControllerKind};
 use stewart_suspension::dynamics::{Actuation, Drive};
 use stewart_suspension::integrator::step;

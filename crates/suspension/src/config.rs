@@ -190,7 +190,11 @@ impl CableDynamicsSpec {
             ));
         }
         non_negative("cable_dynamics.drag_coefficient", self.drag_coefficient)?;
-        at_most("cable_dynamics.drag_coefficient", self.drag_coefficient, 10.0)?;
+        at_most(
+            "cable_dynamics.drag_coefficient",
+            self.drag_coefficient,
+            10.0,
+        )?;
         Ok(())
     }
 }

@@ -57,8 +57,8 @@
 pub mod body;
 pub mod cable;
 pub mod cable_chain;
-pub mod chain_coupling;
 pub mod catenary;
+pub mod chain_coupling;
 pub mod dynamics;
 pub mod error;
 pub mod integrator;

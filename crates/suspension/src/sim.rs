@@ -10,7 +10,6 @@
 use crate::build::System;
 use crate::cable_chain::CableChain;
 use crate::chain_coupling::{coupled_equilibrium, settle_at};
-use crate::model::Model;
 use crate::config::ControllerKind;
 use crate::controller::FixNoise;
 use crate::controller::{Controller, EstimatorSettings, ServoGains};
@@ -19,6 +18,7 @@ use crate::error::SuspensionError;
 use crate::fusion::{Fusion, FusionSettings};
 use crate::integrator::step;
 use crate::metrics::Summary;
+use crate::model::Model;
 use crate::monitor::{Guard, RunMonitor};
 use crate::motion::BaseMotion;
 use crate::sensor::{encoder, BaseSensor, Imu, PoseSample, STANDARD_GRAVITY};
@@ -147,7 +147,11 @@ fn step_with_chains(
     let (pred, _) = step(mech, state, t, h, act, wind, drive)?;
     let ps = pred.car.snapshot();
     let wm = wind.velocity(t + 0.5 * h);
-    for (i, (ch, pl)) in chains.iter_mut().zip(mech.point_loads.iter_mut()).enumerate() {
+    for (i, (ch, pl)) in chains
+        .iter_mut()
+        .zip(mech.point_loads.iter_mut())
+        .enumerate()
+    {
         ch.step(h, &ps.point(&pl.attachment), &wm)
             .map_err(|e| SuspensionError::Diverged {
                 time: t + h,

@@ -9,7 +9,6 @@ use stewart_suspension::build::{build, System};
 use stewart_suspension::config::{CableModel, ControllerKind, Scenario};
 use stewart_suspension::sim::{simulate, RunOptions};
 
-
 /// The reference scenario with moving cables of `nodes` nodes and drag diameters.
 fn chained(mut s: Scenario, nodes: usize) -> Scenario {
     s.cable_dynamics.model = CableModel::Chain;
@@ -84,7 +83,12 @@ fn coupled_static_state_converges_to_the_catenary_equilibrium() {
         let c = sys.chains.as_ref().unwrap();
         // The car on its chains is in equilibrium: the chains' end forces and the
         // weights of the rigid assembly and of the end half segments balance.
-        let total: Vector3<f64> = c.model.point_loads.iter().map(|p| p.force).sum::<Vector3<f64>>()
+        let total: Vector3<f64> = c
+            .model
+            .point_loads
+            .iter()
+            .map(|p| p.force)
+            .sum::<Vector3<f64>>()
             + c.model.gravity * c.model.total_mass();
         assert!(
             total.norm() < 1e-6 * c.model.total_mass() * 9.81,
@@ -115,14 +119,25 @@ fn coupled_modes_tend_to_the_quasi_static_modes_as_the_cables_lose_their_mass() 
     let m = &sys.chains.as_ref().unwrap().modes;
     for k in 0..6 {
         let (f, f0) = (m.frequencies[k], qs.modes.frequencies[k]);
-        println!("mode {k}: coupled {f} Hz, quasi-static {f0} Hz, share {}", m.cabin_share[k]);
+        println!(
+            "mode {k}: coupled {f} Hz, quasi-static {f0} Hz, share {}",
+            m.cabin_share[k]
+        );
         assert!(
             (f - f0).abs() < 1e-3 * f0,
             "mode {k}: coupled {f} Hz, quasi-static {f0} Hz"
         );
-        assert!(m.cabin_share[k] > 0.999, "mode {k} share {}", m.cabin_share[k]);
+        assert!(
+            m.cabin_share[k] > 0.999,
+            "mode {k} share {}",
+            m.cabin_share[k]
+        );
     }
-    assert!(m.frequencies[6] > 2.0, "first cable mode {} Hz", m.frequencies[6]);
+    assert!(
+        m.frequencies[6] > 2.0,
+        "first cable mode {} Hz",
+        m.frequencies[6]
+    );
 }
 
 #[test]
@@ -144,7 +159,6 @@ fn chain_model_is_validated() {
     assert!(e.contains("cables[2].diameter"), "{e}");
 }
 
-
 #[test]
 fn fast_feed_chain_has_its_cabin_cable_modes_in_the_measured_band() {
     // FAST's measured cabin–cable modes: 0.12–0.2 Hz. The cables' own modes (under 5 %
@@ -161,7 +175,10 @@ fn fast_feed_chain_has_its_cabin_cable_modes_in_the_measured_band() {
     println!("cabin-cable modes {cabin:?}");
     assert!((0.12..=0.2).contains(&cabin[0]), "{cabin:?}");
     // Sway (a pair) and heave.
-    assert!(cabin[..3].iter().all(|f| (0.12..=0.2).contains(f)), "{cabin:?}");
+    assert!(
+        cabin[..3].iter().all(|f| (0.12..=0.2).contains(f)),
+        "{cabin:?}"
+    );
     // The same scenario on quasi-static cables misses them.
     let mut qs = common::parse(common::FAST_FEED_CHAIN);
     qs.cable_dynamics.model = CableModel::QuasiStatic;
@@ -191,8 +208,16 @@ fn fast_feed_chain_reference_runs() {
     };
     let none = run(ControllerKind::None);
     println!("none {:?}", none.base);
-    assert!((0.45..0.55).contains(&none.base.peak_position_m), "{:?}", none.base);
-    assert!((2.7..3.3).contains(&none.base.peak_orientation_deg), "{:?}", none.base);
+    assert!(
+        (0.45..0.55).contains(&none.base.peak_position_m),
+        "{:?}",
+        none.base
+    );
+    assert!(
+        (2.7..3.3).contains(&none.base.peak_orientation_deg),
+        "{:?}",
+        none.base
+    );
     assert!(none.energy_drift_relative.unwrap() < 1e-9);
     assert_eq!(none.slack_events, 0);
     let fused = run(ControllerKind::Fused);
@@ -200,15 +225,4 @@ fn fast_feed_chain_reference_runs() {
     assert!(fused.meets_spec, "{:?}", fused.platform);
     assert!(fused.energy_drift_relative.unwrap() < 1e-4);
     assert_eq!(fused.slack_events, 0);
-}
-
-#[test]
-#[ignore]
-fn tmp_compare() {
-    let s = chained(common::reference(), 20);
-    println!("{:?}", s.cables.iter().map(|c| c.diameter).collect::<Vec<_>>());
-    println!("{:?}", s.cable_dynamics);
-    let sys = chain_system(&s);
-    let run = simulate(&sys, &RunOptions { controller: ControllerKind::None, duration: 20.0, seed: 1, settle: 0.0 }, &mut |_| {}).unwrap();
-    println!("{:?} {}", run.summary.base, run.summary.min_cable_tension_n);
 }

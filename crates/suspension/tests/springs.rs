@@ -73,6 +73,7 @@ fn rigid_body_on_springs_has_closed_form_frequencies() {
         ring2,
         end_stops: None,
         friction: None,
+        point_loads: Vec::new(),
     };
     let car = Isometry3::identity();
     let plat = model.platform_pose_from_relative(&car, &home);
