@@ -5,7 +5,10 @@
 //! measurements whose latency has passed; the controller reads the encoders and sets the
 //! actuation, held over the period (zero-order hold); one Runge–Kutta step advances the
 //! mechanics ([`crate::integrator`]). The run starts from the static equilibrium in the
-//! mean wind: with locked legs for `none`, with ring 2 on its target otherwise.
+//! mean wind: with locked legs for `none`, with ring 2 on its target otherwise. With
+//! moving cables (`[cable_dynamics] model = "chain"`) the period is the staggered step of
+//! [`crate::chain_coupling`] (the car, the chains, the car again), the start the coupled
+//! equilibrium, and the energy balance counts the chains' energy and work.
 
 use crate::build::System;
 use crate::cable_chain::CableChain;
