@@ -158,6 +158,10 @@ pub struct ClimbConfig {
     pub top_margin: f64,
     /// How the simulated robot is installed on the structure (the controller is not told).
     pub installation: Installation,
+    /// The ground lies this far below the structure's first point (where ring 1 is
+    /// installed), square to its first tangent, m: what the ground ranger sees
+    /// ([`crate::Rangers::ground`]).
+    pub ground_clearance: f64,
     /// A planned pose whose dimensionless Jacobian condition number exceeds this counts as
     /// a singular configuration and is not executed.
     pub max_condition: f64,
@@ -207,6 +211,7 @@ impl Default for ClimbConfig {
             fk: FkMethod::Newton,
             top_margin: 0.3,
             installation: Installation::default(),
+            ground_clearance: 0.5,
             max_condition: stewart_kinematics::DEFAULT_SINGULAR_CONDITION,
             singularity: Singularity::Legs,
             max_phi_q_condition: stewart_multibody::cpr::SINGULAR_CONDITION,
@@ -251,6 +256,12 @@ impl ClimbConfig {
         }
         in_range("climb.top_margin", self.top_margin, 0.0, 100.0)?;
         self.installation.validate()?;
+        in_range(
+            "climb.ground_clearance_m",
+            self.ground_clearance,
+            0.05,
+            100.0,
+        )?;
         in_range("climb.max_condition", self.max_condition, 1.0, 1e12)?;
         in_range(
             "climb.max_phi_q_condition",

@@ -50,6 +50,10 @@ pub const RECOVERY_SEMICYCLES: usize = 3;
 /// ring's plane, more than half the ring's thickness for its pads (the built-in ring: 30 mm
 /// against Δ = 50 mm).
 pub const TOP_RETREAT_STEPS: usize = 2;
+/// Ring 1 is at the foot when its ground ranger reads at most this more than it did at the
+/// start, m (2.5 σ of the built-in rangers' 2 mm noise).
+pub const GROUND_TOLERANCE: f64 = 0.005;
+
 /// Chance, per check, that random dropouts alone pass for the end of the structure.
 pub const TOP_FALSE_ALARM: f64 = 1e-9;
 
@@ -540,6 +544,30 @@ impl Run<'_, '_> {
         Ok(())
     }
 
+    /// At a blended step's reading point (ring 1 descending, the legs moving): whether its
+    /// ground reading, carried on by the descent still to come to the step's planned end,
+    /// puts ring 1 at the foot there.
+    fn ground_at_end(
+        &self,
+        planner: &Planner<'_>,
+        f: &Frame,
+        ground0: Option<f64>,
+        step: &crate::planner::PlannedStep,
+    ) -> bool {
+        let here = f.encoders.and_then(|e| planner.pose_of(&e));
+        match (ground0, f.ranges.and_then(|r| r.ground), here) {
+            (Some(g0), Some(g), Some(here)) => {
+                let z_here = (self.world[1] * here.inverse()).translation.vector.z;
+                let z_end = (self.world[1] * step.kinematic.inverse())
+                    .translation
+                    .vector
+                    .z;
+                g + (z_end - z_here) <= g0 + GROUND_TOLERANCE
+            }
+            _ => false,
+        }
+    }
+
     fn echoes(f: &Frame) -> [Echo; 3] {
         let d = f.ranges.map_or([None; 3], |r| r.d);
         d.map(|x| match x {
@@ -585,6 +613,15 @@ impl Run<'_, '_> {
         let mut up_semicycles = 0;
         let mut recovery_only = 0;
         let top_readings = top_readings(self.s.rangers.lost_echo_probability);
+        // Ring 1's ground reading at the start, when the robot has a ground ranger: the foot
+        // is then where it reads that again (an absolute measure); without one, where dead
+        // reckoning puts ring 1 back at its starting height.
+        let mut ground0: Option<f64> = None;
+        // The foot from the ground ranger: back within the tolerance of its first reading.
+        let on_ground = |f: &Frame, g0: Option<f64>| match (g0, f.ranges.and_then(|r| r.ground)) {
+            (Some(g0), Some(g)) => g <= g0 + GROUND_TOLERANCE,
+            _ => false,
+        };
         loop {
             if let Some(c) = self.link.operator() {
                 match c {
@@ -650,6 +687,9 @@ impl Run<'_, '_> {
             }
             if semicycle == 1 {
                 self.world[1] = self.world[0] * estimate;
+                if clamped == Ring::One {
+                    ground0 = f.ranges.and_then(|r| r.ground);
+                }
             }
             let mut steps = 0;
             // Steps of the algorithm (recovery steps not counted).
@@ -673,6 +713,19 @@ impl Run<'_, '_> {
                         c
                     } else {
                         let f = self.sample(Some(moving), false)?;
+                        if phase == Phase::Down
+                            && moving == Ring::One
+                            && steps > 0
+                            && on_ground(&f, ground0)
+                        {
+                            self.log(format!(
+                                "foot: ring 1's ground ranger reads {:.3} m, {:.3} m at the start",
+                                f.ranges.and_then(|r| r.ground).unwrap_or(f64::NAN),
+                                ground0.unwrap_or(f64::NAN)
+                            ))?;
+                            finished_phase = true;
+                            break;
+                        }
                         let mut echoes = Self::echoes(&f);
                         // The top, from the rangers alone: the upper ring has stepped up and at
                         // most one of its three rangers finds the structure in `top_readings`
@@ -845,11 +898,13 @@ impl Run<'_, '_> {
                                 && echo_count(&Self::echoes(&f)) <= 1)
                                 || (phase == Phase::Down
                                     && moving == Ring::One
-                                    && (self.world[1] * step.kinematic.inverse())
-                                        .translation
-                                        .vector
-                                        .z
-                                        <= 0.0);
+                                    && ((ground0.is_none()
+                                        && (self.world[1] * step.kinematic.inverse())
+                                            .translation
+                                            .vector
+                                            .z
+                                            <= 0.0)
+                                        || self.ground_at_end(planner, &f, ground0, &step)));
                             let mut go_on = false;
                             if !(touched || ends) {
                                 // The next step is planned from the encoders read here plus the
@@ -980,6 +1035,7 @@ impl Run<'_, '_> {
                     let at_foot = phase == Phase::Down
                         && moving == Ring::One
                         && carried.is_none()
+                        && ground0.is_none()
                         && self.world[0].translation.vector.z <= 0.0;
                     if step.recovery.is_some() {
                         // Plan again from the new readings (the foot still ends the phase).

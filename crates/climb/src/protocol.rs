@@ -261,6 +261,10 @@ pub struct RingRanges {
     pub ring: RingId,
     /// Ranges `d1..d3`, m.
     pub d: [Option<f64>; 3],
+    /// Ring 1's ground ranger, when the robot has one: the distance down its axis to the
+    /// ground, m (`None`: no echo, or no such ranger).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground: Option<f64>,
 }
 
 /// Robot → controller: the answer to a request.
@@ -686,6 +690,8 @@ impl Hello {
             min_range: 0.0,
             max_range: f64::MAX,
             beam_half_angle_deg: 0.0,
+            ground: false,
+            ground_max_range: 5.0,
             lost_echo_probability: match r.ranger_lost_echo_probability {
                 None => crate::Robot::builtin().rangers.lost_echo_probability,
                 Some(p) if (0.0..=1.0).contains(&p) => p,

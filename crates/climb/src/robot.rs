@@ -56,6 +56,12 @@ pub struct Rangers {
     pub beam_half_angle_deg: f64,
     /// Probability that a reading returns no echo at all.
     pub lost_echo_probability: f64,
+    /// A fourth ranger under ring 1 that looks down its axis at the ground (an addition to
+    /// the seed's three per ring; off by default). It shares the others' noise, resolution,
+    /// blind zone and dropouts, and reads up to [`Rangers::ground_max_range`].
+    pub ground: bool,
+    /// The ground ranger's maximum range, m.
+    pub ground_max_range: f64,
 }
 
 /// Linear encoders on the six actuators.
@@ -158,6 +164,8 @@ impl Robot {
                 max_range: 0.50,
                 beam_half_angle_deg: 7.5,
                 lost_echo_probability: 0.02,
+                ground: false,
+                ground_max_range: 5.0,
             },
             encoders: Encoders {
                 noise_sigma: 2e-5,
@@ -259,6 +267,7 @@ impl Robot {
             0.0,
             1.0,
         )?;
+        in_range("sensors.ground_max_range", r.ground_max_range, 0.1, 100.0)?;
         non_negative("encoders.noise_sigma", self.encoders.noise_sigma)?;
         non_negative("encoders.resolution", self.encoders.resolution)?;
         let d = &self.drive;

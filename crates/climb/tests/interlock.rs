@@ -131,6 +131,7 @@ impl Link for Chaos<'_> {
         }
         if r < 0.08 {
             f.ranges = Some(RingRanges {
+                ground: None,
                 ring: RingId(Ring::One),
                 d: [Some(self.rng.random_range(-1.0..1.0)), None, Some(f64::NAN)],
             });

@@ -267,3 +267,40 @@ fn the_operator_turns_descends_holds_and_aborts_at_any_height() {
         assert_eq!(clamps, [true, true], "{command:?}");
     }
 }
+
+#[test]
+fn with_a_ground_ranger_the_descent_ends_where_it_reads_its_first_range() {
+    let mut robot = Robot::builtin();
+    robot.rangers.ground = true;
+    for length in [2.0, 3.349] {
+        let pipe = Structure::straight(length, 0.2).unwrap();
+        let cfg = ClimbConfig {
+            descend: true,
+            ..ClimbConfig::default()
+        };
+        let run = climb(&pipe, &robot, &cfg).unwrap();
+        assert_eq!(run.summary.stop_reason, StopReason::ReachedBottom);
+        assert!(
+            run.events
+                .iter()
+                .any(|e| e.message.starts_with("foot: ring 1's ground ranger reads")),
+            "L = {length}"
+        );
+        // The ground is 0.5 m below the start; ring 1 stops at its first step within
+        // GROUND_TOLERANCE (5 mm) of its first reading, the range noise (2 mm) and the
+        // 1 mm resolution: at most 5 + 3 · 2 + 1 mm above its start, at most a step below.
+        let last = run.poses.last().unwrap();
+        assert!(
+            last.ring1_s <= 0.012 && last.ring1_s > -DELTA - 1e-3,
+            "L = {length}: ring 1 ends at {}",
+            last.ring1_s
+        );
+    }
+    // A bad ground range is refused with its field.
+    robot.rangers.ground_max_range = 0.0;
+    assert!(robot
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("sensors.ground_max_range"));
+}

@@ -112,6 +112,10 @@ pub(crate) fn read(doc: &Doc, default_name: &str) -> Result<ClimbScenario> {
             "lost_echo_probability",
             &mut r.lost_echo_probability,
         )?;
+        if let Some(g) = t.opt_bool("ground")? {
+            r.ground = g;
+        }
+        set(&mut t, "ground_max_range", &mut r.ground_max_range)?;
         t.finish()?;
     }
     if let Some(mut t) = root.opt_table("encoders")? {
@@ -252,6 +256,7 @@ fn read_climb(c: &mut Section<'_>, cfg: &mut ClimbConfig) -> Result<()> {
         cfg.fk = parse_fk(f).unwrap_or(cfg.fk);
     }
     set(c, "top_margin", &mut cfg.top_margin)?;
+    set(c, "ground_clearance_m", &mut cfg.ground_clearance)?;
     let inst = &mut cfg.installation;
     for (r, (offset, tilt)) in [
         ("ring1_offset_m", "ring1_tilt_deg"),

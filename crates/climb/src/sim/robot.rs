@@ -229,7 +229,12 @@ impl<'a> SimRobot<'a> {
                 let ranges = s.ranges.map(|r| {
                     let mut d = self.sim.sense(r.0).map(|e| e.range());
                     self.corrupt(r.0, &mut d);
-                    RingRanges { ring: r, d }
+                    let ground = if r.0 == Ring::One && self.sim.robot.rangers.ground {
+                        self.sim.sense_ground()
+                    } else {
+                        None
+                    };
+                    RingRanges { ring: r, d, ground }
                 });
                 let encoders = s.encoders.then(|| self.sim.read_encoders());
                 let mut f = self.frame(s.seq);
