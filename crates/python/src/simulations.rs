@@ -7,7 +7,7 @@ use crate::geometry::PyGeometry;
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use serde_json::json;
+
 use std::path::{Path, PathBuf};
 use stewart_climb::protocol::correction_name;
 use stewart_climb::ClimbError;
@@ -494,15 +494,7 @@ pub fn suspension<'py>(
             .map_err(|e| suspension_error(&format!("controller {}", kind.name()), e))?;
         Ok((sys, run))
     })?;
-    let mut summary = serde_json::to_value(&run.summary).unwrap_or_else(|_| json!({}));
-    if let Some(map) = summary.as_object_mut() {
-        map.insert("scenario".into(), json!(name));
-        map.insert(
-            "natural_frequencies_hz".into(),
-            json!(sys.modes.frequencies),
-        );
-        map.insert("modal_damping_ratios".into(), json!(sys.modes.damping));
-    }
+    let summary = stewart_suspension::summary::document(&name, &sys, &run);
     let r = &run.records;
     let mut cols: Vec<(String, Vec<f64>)> =
         vec![("time_s".into(), r.iter().map(|x| x.time).collect())];

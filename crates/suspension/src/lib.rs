@@ -85,4 +85,5 @@ pub mod sensor;
 pub mod sim;
 pub mod spectrum;
 pub mod stability;
+pub mod summary;
 pub mod view;

@@ -210,44 +210,7 @@ fn run_raw(
 
 /// Summary JSON of one run, with the scenario's modes.
 fn summary_json(name: &str, sys: &System, run: &Run) -> serde_json::Value {
-    let mut v = serde_json::to_value(&run.summary).unwrap_or_else(|_| json!({}));
-    if let Some(map) = v.as_object_mut() {
-        map.insert("scenario".into(), json!(name));
-        map.insert(
-            "natural_frequencies_hz".into(),
-            json!(sys.modes.frequencies),
-        );
-        map.insert("modal_damping_ratios".into(), json!(sys.modes.damping));
-        map.insert("modes".into(), modes_json(sys));
-    }
-    v
-}
-
-/// Share of the car's kinetic energy from which a coupled mode counts as a cabin–cable
-/// mode (below it the cables swing on their own).
-const CABIN_MODE_SHARE: f64 = 0.05;
-
-/// The modes of the cable model the runs use: `cable_model`, `frequencies_hz`,
-/// `damping_ratios`, `cabin_share` (the car's share of each mode's kinetic energy) and
-/// `lowest_cabin_mode_hz` (the lowest with at least 5 % of it on the car).
-fn modes_json(sys: &System) -> serde_json::Value {
-    match &sys.chains {
-        None => json!({
-            "cable_model": "quasi-static",
-            "frequencies_hz": sys.modes.frequencies,
-            "damping_ratios": sys.modes.damping,
-            "cabin_share": vec![1.0; 6],
-            "lowest_cabin_mode_hz": sys.modes.frequencies[0],
-        }),
-        Some(c) => json!({
-            "cable_model": "chain",
-            "nodes": sys.scenario.cable_dynamics.nodes,
-            "frequencies_hz": c.modes.frequencies,
-            "damping_ratios": c.modes.damping,
-            "cabin_share": c.modes.cabin_share,
-            "lowest_cabin_mode_hz": c.modes.lowest_cabin_mode(CABIN_MODE_SHARE).map(|m| m.0),
-        }),
-    }
+    stewart_suspension::summary::document(name, sys, run)
 }
 
 /// The modes of the cable model, one line of text.
@@ -268,7 +231,7 @@ fn modes_line(sys: &System) -> String {
                 .frequencies
                 .iter()
                 .zip(&c.modes.cabin_share)
-                .filter(|(_, s)| **s >= CABIN_MODE_SHARE)
+                .filter(|(_, s)| **s >= stewart_suspension::summary::CABIN_MODE_SHARE)
                 .take(8)
                 .map(|(f, s)| format!("{f:.3} ({:.0} %)", s * 100.0))
                 .collect();
@@ -395,7 +358,7 @@ fn compare(c: &CommonArgs) -> CliResult {
         "seed": base.seed,
         "duration_s": pairs.first().map(|(_, r)| r.summary.duration_s).unwrap_or(0.0),
         "lowest_natural_frequency_hz": sys.lowest_frequency(),
-        "modes": modes_json(&sys),
+        "modes": stewart_suspension::summary::modes(&sys),
         "controllers": summaries,
     });
     let runs: Vec<Run> = pairs.iter().map(|(_, r)| r.clone()).collect();

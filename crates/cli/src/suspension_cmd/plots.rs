@@ -262,7 +262,7 @@ pub fn spectrum(path: &Path, run: &Run, sys: &System) -> CliResult<()> {
                 .frequencies
                 .iter()
                 .zip(&c.modes.cabin_share)
-                .filter(|(_, s)| **s >= super::CABIN_MODE_SHARE)
+                .filter(|(_, s)| **s >= stewart_suspension::summary::CABIN_MODE_SHARE)
                 .map(|(f, _)| *f)
                 .collect(),
         };
