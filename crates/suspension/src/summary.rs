@@ -1,5 +1,5 @@
 //! The summary document of one run, as `stewart suspension --json` prints it and Python's
-//! `stewart.suspension(...).summary` returns it: the run's [`Summary`](crate::sim::Summary)
+//! `stewart.suspension(...).summary` returns it: the run's [`Summary`](crate::metrics::Summary)
 //! with the scenario's name and modes.
 
 use crate::build::System;
