@@ -66,6 +66,19 @@ fn read(dir: &Path, f: &str) -> String {
 /// legs still while both rings are clamped, lengths within the stroke, speeds and
 /// accelerations within the drive's limits (up to the file's 0.1 µm rounding). The
 /// numeric columns are the first nine (the phase follows).
+/// The files of two runs are byte for byte the same.
+fn assert_same_outputs(one: &Path, two: &Path, label: &str) {
+    for f in [
+        "commands.csv",
+        "poses.csv",
+        "forces.csv",
+        "summary.json",
+        "log.txt",
+    ] {
+        assert!(read(one, f) == read(two, f), "{label}: {f} differs");
+    }
+}
+
 fn assert_interlocks(commands: &str) {
     let rows: Vec<Vec<f64>> = commands
         .lines()
@@ -169,18 +182,7 @@ fn two_processes_reproduce_the_in_process_climb_bit_for_bit() {
             "{extra:?}: {}",
             String::from_utf8_lossy(&out.stderr)
         );
-        for f in [
-            "commands.csv",
-            "poses.csv",
-            "forces.csv",
-            "summary.json",
-            "log.txt",
-        ] {
-            assert!(
-                read(one.path(), f) == read(two.path(), f),
-                "{extra:?}: {f} differs"
-            );
-        }
+        assert_same_outputs(one.path(), two.path(), &format!("{extra:?}"));
     }
 }
 
@@ -218,15 +220,7 @@ fn two_processes_reproduce_a_blended_s_curve_climb_bit_for_bit() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for f in [
-        "commands.csv",
-        "poses.csv",
-        "forces.csv",
-        "summary.json",
-        "log.txt",
-    ] {
-        assert!(read(one.path(), f) == read(two.path(), f), "{f} differs");
-    }
+    assert_same_outputs(one.path(), two.path(), "blended");
     assert_interlocks(&read(two.path(), "commands.csv"));
 }
 

@@ -780,11 +780,7 @@ impl Run<'_, '_> {
                                 "ring 2 cannot step back below the end of the structure ({r:?})"
                             ))?;
                                 self.hold("top")?;
-                                return Ok(match r {
-                                    Refusal::Singular => StopReason::Singular,
-                                    Refusal::JointLimit => StopReason::JointLimit,
-                                    _ => StopReason::StrokeLimit,
-                                });
+                                return Ok(stop_for(Some(r)));
                             }
                             Plan::Refuse(r) => {
                                 if r == Refusal::Singular {
@@ -1099,11 +1095,7 @@ impl Run<'_, '_> {
                         }
                     ))?;
                 }
-                let reason = match refusal {
-                    Some(Refusal::Singular) => StopReason::Singular,
-                    Some(Refusal::JointLimit) => StopReason::JointLimit,
-                    _ => StopReason::StrokeLimit,
-                };
+                let reason = stop_for(refusal);
                 self.log(format!(
                     "ring {}: no step possible ({:?})",
                     moving.number(),
@@ -1157,6 +1149,15 @@ impl Run<'_, '_> {
                 }
             }
         }
+    }
+}
+
+/// The stop reason of a climb that no step fits any more, by the last refusal.
+fn stop_for(refusal: Option<Refusal>) -> StopReason {
+    match refusal {
+        Some(Refusal::Singular) => StopReason::Singular,
+        Some(Refusal::JointLimit) => StopReason::JointLimit,
+        _ => StopReason::StrokeLimit,
     }
 }
 

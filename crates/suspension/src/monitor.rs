@@ -51,18 +51,12 @@ impl RunMonitor {
 
     /// Cable tensions at the car snapshot; returns the smallest, N.
     pub fn cables(&mut self, model: &Model, car: &Snapshot) -> f64 {
-        let mut tmin = f64::INFINITY;
-        for (c, taut) in model.cables.iter().zip(self.taut.iter_mut()) {
-            let tension = c.state(car).map_or(0.0, |s| s.tension);
-            tmin = tmin.min(tension);
-            let now_taut = tension > 0.0;
-            if *taut && !now_taut {
-                self.slack_events += 1;
-            }
-            *taut = now_taut;
-        }
-        self.min_tension = self.min_tension.min(tmin);
-        tmin
+        self.tensions(
+            model
+                .cables
+                .iter()
+                .map(|c| c.state(car).map_or(0.0, |s| s.tension)),
+        )
     }
 
     /// The cables' smallest tensions (one per cable, e.g. along a moving chain); returns
