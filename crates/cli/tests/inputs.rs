@@ -169,7 +169,7 @@ fn a_name_that_is_no_builtin_says_what_the_builtins_are() {
     one_line_error(
         stewart().current_dir(dir.path()).args(["suspension", "--scenario", "palm"]),
         2,
-        "\"palm\" is not a built-in suspension scenario (fast-feed); \"palm\" is a climbing scenario",
+        "\"palm\" is not a built-in suspension scenario (fast-feed, fast-feed-tracking, fast-feed-chain); \"palm\" is a climbing scenario",
     );
     one_line_error(
         stewart()

@@ -63,10 +63,26 @@ pub const CLIMBING: [Builtin; 5] = [
 ];
 
 /// The suspension scenarios (`suspension`, `export mjcf`); the first is the default run.
-pub const SUSPENSION: [Builtin; 1] = [Builtin {
-    name: "fast-feed",
-    text: FAST_FEED,
-}];
+pub const SUSPENSION: [Builtin; 3] = [
+    Builtin {
+        name: "fast-feed",
+        text: FAST_FEED,
+    },
+    Builtin {
+        name: "fast-feed-tracking",
+        text: include_str!(concat!(
+            env!("STEWART_SCENARIOS_DIR"),
+            "/fast-feed-tracking.toml"
+        )),
+    },
+    Builtin {
+        name: "fast-feed-chain",
+        text: include_str!(concat!(
+            env!("STEWART_SCENARIOS_DIR"),
+            "/fast-feed-chain.toml"
+        )),
+    },
+];
 
 /// Which built-ins a command takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -205,7 +221,7 @@ mod tests {
         let e = file("palm").unwrap_err().to_string();
         assert_eq!(
             e,
-            "--scenario: \"palm\" is not a built-in suspension scenario (fast-feed); \"palm\" is a climbing scenario; a file is named by a path with a separator or a .toml suffix"
+            "--scenario: \"palm\" is not a built-in suspension scenario (fast-feed, fast-feed-tracking, fast-feed-chain); \"palm\" is a climbing scenario; a file is named by a path with a separator or a .toml suffix"
         );
         let e = resolve("fast-feed".as_ref(), Family::Suspension, |_| true)
             .unwrap_err()

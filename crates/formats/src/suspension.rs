@@ -28,6 +28,7 @@ use stewart_suspension::config::{
     ControlSpec, ControllerKind, EnvironmentSpec, ImuSpec, LegsSpec, MountSpec, PlatformSpec,
     Scenario, SensorSpec, SimulationSpec, TrackerSpec, WindSpec,
 };
+use stewart_suspension::tracking::TrackingSpec;
 use stewart_suspension::wind::Spectrum;
 use stewart_suspension::SuspensionError;
 
@@ -129,6 +130,7 @@ pub(crate) struct Sections {
     pub(crate) control: Option<ControlSpec>,
     pub(crate) simulation: Option<SimulationSpec>,
     pub(crate) base_motion: Option<BaseMotionSpec>,
+    pub(crate) tracking: Option<TrackingSpec>,
     /// `[cable_dynamics]`, or its defaults.
     pub(crate) cable_dynamics: CableDynamicsSpec,
     /// Line of `legs.massless` (or of `[legs]`).
@@ -156,6 +158,7 @@ impl Sections {
             control: need(self.control, doc, "control")?,
             simulation: need(self.simulation, doc, "simulation")?,
             base_motion: self.base_motion,
+            tracking: self.tracking,
         })
     }
 
@@ -474,6 +477,20 @@ pub(crate) fn read_sections(doc: &Doc) -> Result<Sections> {
         },
         BaseMotionSpec::validate,
     )?;
+    let tracking = section(
+        &mut root,
+        "tracking",
+        doc,
+        |t| {
+            Ok(TrackingSpec {
+                sphere_center: t.array("sphere_center")?,
+                latitude_deg: t.f64("latitude_deg")?,
+                ramp_s: t.f64_or("ramp_s", 30.0)?,
+                waypoint_s: t.f64_or("waypoint_s", 5.0)?,
+            })
+        },
+        TrackingSpec::validate,
+    )?;
     root.finish()?;
     Ok(Sections {
         name,
@@ -490,6 +507,7 @@ pub(crate) fn read_sections(doc: &Doc) -> Result<Sections> {
         control,
         simulation,
         base_motion,
+        tracking,
         cable_dynamics: cable_dynamics.unwrap_or_default(),
         legs_massless_line,
     })

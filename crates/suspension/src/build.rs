@@ -180,7 +180,7 @@ pub fn build(scn: &Scenario) -> Result<System, SuspensionError> {
 }
 
 /// Gravity force and moment (about the car's centre of mass) of the rigid assembly.
-fn gravity_wrench(
+pub(crate) fn gravity_wrench(
     model: &Model,
     car: &Isometry3<f64>,
     plat: &Isometry3<f64>,

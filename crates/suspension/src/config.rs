@@ -481,6 +481,8 @@ pub struct Scenario {
     pub simulation: SimulationSpec,
     /// Optional prescribed car motion.
     pub base_motion: Option<BaseMotionSpec>,
+    /// Optional tracking of a source ([`crate::tracking`]).
+    pub tracking: Option<TrackingSpec>,
 }
 
 fn positive3(field: &str, v: [f64; 3], max: f64) -> Result<(), SuspensionError> {
@@ -926,6 +928,42 @@ impl BaseMotionSpec {
     }
 }
 
+/// `[tracking]` (optional): the receivers track a source at the sidereal rate.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TrackingSpec {
+    /// The centre of the reflector's sphere (world), m. The focal surface is the sphere
+    /// about it through the design target.
+    pub sphere_center: [f64; 3],
+    /// The site's latitude, degrees (north positive).
+    pub latitude_deg: f64,
+    /// The time over which the track's rate ramps up from rest, s.
+    #[serde(default = "default_ramp")]
+    pub ramp_s: f64,
+    /// The interval of the winch waypoints (cables cut at the planned pose), s.
+    #[serde(default = "default_waypoint")]
+    pub waypoint_s: f64,
+}
+
+fn default_ramp() -> f64 {
+    30.0
+}
+fn default_waypoint() -> f64 {
+    5.0
+}
+
+impl TrackingSpec {
+    /// Checks the section.
+    pub fn validate(&self) -> Result<(), SuspensionError> {
+        bounded3("tracking.sphere_center", self.sphere_center, POSITION)?;
+        within("tracking.latitude_deg", self.latitude_deg, -90.0, 90.0)?;
+        within("tracking.ramp_s", self.ramp_s, 0.0, 1e5)?;
+        positive("tracking.waypoint_s", self.waypoint_s)?;
+        at_most("tracking.waypoint_s", self.waypoint_s, 3600.0)?;
+        Ok(())
+    }
+}
+
 impl Scenario {
     /// Checks every value against its documented range ([`limits`]) and the sections
     /// against each other; the error names the field as the scenario file spells it.
@@ -1007,6 +1045,21 @@ impl Scenario {
         self.simulation.validate()?;
         if let Some(b) = &self.base_motion {
             b.validate()?;
+        }
+        if let Some(t) = &self.tracking {
+            t.validate()?;
+            if self.base_motion.is_some() {
+                return Err(SuspensionError::Layout {
+                    field: "tracking".into(),
+                    why: "a tracked run hangs the car from its winched cables; it cannot also prescribe the car's motion ([base_motion])".into(),
+                });
+            }
+            if self.cable_dynamics.model == CableModel::Chain {
+                return Err(SuspensionError::Layout {
+                    field: "tracking".into(),
+                    why: "the winches drive the quasi-static cables; with cable_dynamics.model = \"chain\" a chain cannot yet be paid out".into(),
+                });
+            }
         }
         Ok(())
     }

@@ -20,6 +20,7 @@ use crate::estimate::{extrapolate, last_measurement, BaseEstimate, PoseFilter};
 use crate::fusion::{Fix, Fusion};
 use crate::history::History;
 use crate::sensor::{ImuSample, PoseSample};
+use crate::tracking::SkyPath;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3, Vector6};
 use stewart_kinematics::{jacobian, leg_lengths, Geometry};
 
@@ -128,6 +129,7 @@ pub struct Controller {
     dynamics: ActuatorDynamics,
     applied: Option<[f64; 6]>,
     speed_limited: usize,
+    path: Option<SkyPath>,
 }
 
 /// The noise of the pose fixes the fusion takes (standard deviations per axis, m and
@@ -192,18 +194,24 @@ pub fn forward_kinematics(
         .then_some(x)
 }
 
-/// Reference lengths and rates for a base estimate.
+/// Time step of the reference rates' forward difference, s.
+const RATE_STEP: f64 = 1e-3;
+
+/// Reference lengths and rates for a base estimate, ring 2's target being `target` now
+/// and `next` [`RATE_STEP`] later (the rates carry the target's motion as a velocity
+/// feedforward).
 fn reference(
     g: &Geometry,
     mount: &Isometry3<f64>,
     target: &Isometry3<f64>,
+    next: &Isometry3<f64>,
     e: &BaseEstimate,
 ) -> ([f64; 6], [f64; 6]) {
-    let lengths_at = |pose: &Isometry3<f64>| leg_lengths(g, &((pose * mount).inverse() * target));
-    let l0 = lengths_at(&e.pose);
-    let dt = 1e-3;
-    let l1 = lengths_at(&e.advanced(dt));
-    (l0, std::array::from_fn(|i| (l1[i] - l0[i]) / dt))
+    let lengths_at =
+        |pose: &Isometry3<f64>, t: &Isometry3<f64>| leg_lengths(g, &((pose * mount).inverse() * t));
+    let l0 = lengths_at(&e.pose, target);
+    let l1 = lengths_at(&e.advanced(RATE_STEP), next);
+    (l0, std::array::from_fn(|i| (l1[i] - l0[i]) / RATE_STEP))
 }
 
 impl Controller {
@@ -259,7 +267,20 @@ impl Controller {
             },
             applied: None,
             speed_limited: 0,
+            path: None,
         }
+    }
+
+    /// Makes ring 2's target follow `path` (a tracked source, [`crate::tracking`]) instead
+    /// of holding the pose given to [`Controller::new`].
+    pub fn with_path(mut self, path: SkyPath) -> Self {
+        self.path = Some(path);
+        self
+    }
+
+    /// Ring 2's target at time `t`.
+    pub fn target_at(&self, t: f64) -> Isometry3<f64> {
+        self.path.map_or(self.target, |p| p.target(t))
     }
 
     /// Gives the controller the delayed-measurement fusion (used by `fused`): the base
@@ -331,7 +352,7 @@ impl Controller {
             }
             f.waiting.swap_remove(i);
             let est = f.fusion.predict(s.time);
-            let guess = self.relative_target(&est.pose);
+            let guess = self.ring1(&est.pose).inverse() * self.target_at(s.time);
             if let Some(rel) = forward_kinematics(&self.geometry, &enc, &guess) {
                 let car = s.pose * (self.mount * rel).inverse();
                 let [sp, sr] = f.noise.tracker;
@@ -433,7 +454,9 @@ impl Controller {
         let Some(est) = self.estimate(t) else {
             return Actuation::Locked(self.nominal);
         };
-        let (mut lref, rref) = reference(&self.geometry, &self.mount, &self.target, &est);
+        let target = self.target_at(t);
+        let next = self.target_at(t + RATE_STEP);
+        let (mut lref, rref) = reference(&self.geometry, &self.mount, &target, &next, &est);
         if let Some(lim) = self.geometry.limits() {
             for l in &mut lref {
                 *l = l.clamp(lim.min, lim.max);
@@ -446,7 +469,7 @@ impl Controller {
         self.previous_encoder = Some(*encoders);
         let feedforward = match &self.load {
             Some((load, offset)) => {
-                let rel = self.relative_target(&est.pose);
+                let rel = self.ring1(&est.pose).inverse() * target;
                 match load.leg_forces(&self.geometry, &self.ring1(&est.pose), &rel) {
                     Some(f) => std::array::from_fn(|i| f[i] + offset[i]),
                     None => self.feedforward,

@@ -43,6 +43,7 @@
 //!     control: get("control").try_into().unwrap(),
 //!     simulation: get("simulation").try_into().unwrap(),
 //!     base_motion: None,
+//!     tracking: None,
 //! };
 //! let system = build(&scenario).unwrap();
 //! let f1 = system.modes.frequencies[0];
@@ -86,4 +87,5 @@ pub mod sim;
 pub mod spectrum;
 pub mod stability;
 pub mod summary;
+pub mod tracking;
 pub mod view;

@@ -361,6 +361,9 @@ pub struct Summary {
     pub seed: u64,
     /// Integration (and control) step, s.
     pub step_s: f64,
+    /// What the track did, for a tracked source (`[tracking]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tracking: Option<crate::tracking::TrackingMetrics>,
 }
 
 impl Summary {

@@ -27,7 +27,9 @@ use crate::motion::BaseMotion;
 use crate::sensor::{encoder, BaseSensor, Imu, PoseSample, STANDARD_GRAVITY};
 use crate::state::State;
 use crate::statics::{equilibrium, Hold};
+use crate::tracking::{Track, TrackingMetrics, SIDEREAL_RATE};
 use crate::wind::{WindField, WindParams};
+use crate::body::Snapshot;
 use nalgebra::{Isometry3, Vector3};
 
 /// What to run.
@@ -165,6 +167,66 @@ fn step_with_chains(
     step(mech, state, t, h, act, wind, drive)
 }
 
+/// The winches of a tracked run: they set the cables' unstretched lengths each period and
+/// keep the work they do on them.
+struct WinchLog {
+    start: Vec<f64>,
+    travel: f64,
+    speed: f64,
+    work: f64,
+    next_warm: f64,
+}
+
+impl WinchLog {
+    fn new(mech: &Model) -> Self {
+        WinchLog {
+            start: mech.cables.iter().map(|c| c.unstretched).collect(),
+            travel: 0.0,
+            speed: 0.0,
+            work: 0.0,
+            next_warm: 0.0,
+        }
+    }
+
+    /// Sets every cable's unstretched length for the period `[t, t + h]` (its value at
+    /// the midpoint, held), adding the jump of the cables' energy at the car's snapshot
+    /// `car` to the winches' work; the catenaries' warm starts follow the planned pose.
+    fn drive(&mut self, track: &Track, mech: &mut Model, car: &Snapshot, t: f64, h: f64) {
+        let refresh = t >= self.next_warm;
+        if refresh {
+            self.next_warm = t + track.waypoint_interval();
+        }
+        let planned = crate::body::BodyState::at_rest(&track.path.car(t)).snapshot();
+        for (i, c) in mech.cables.iter_mut().enumerate() {
+            let (l, rate) = track.winch(i, t + 0.5 * h);
+            let before = c.energy(car);
+            c.unstretched = l;
+            if refresh && c.weight > 0.0 {
+                c.warm = c.warm_start_at(&planned).or(c.warm);
+            }
+            if let (Some(a), Some(b)) = (before, c.energy(car)) {
+                self.work += b - a;
+            }
+            self.travel = self.travel.max((l - self.start[i]).abs());
+            self.speed = self.speed.max(rate.abs());
+        }
+    }
+
+    fn metrics(&self, track: &Track, duration: f64) -> TrackingMetrics {
+        let p = &track.path;
+        let (a, b) = (p.target(0.0), p.target(duration));
+        TrackingMetrics {
+            sidereal_rate_rad_s: SIDEREAL_RATE,
+            angle_deg: p.angle(duration).to_degrees(),
+            target_distance_m: (b.translation.vector - a.translation.vector).norm(),
+            target_speed_m_s: p.peak_speed(),
+            max_winch_travel_m: self.travel,
+            max_winch_speed_m_s: self.speed,
+            winch_work_j: self.work,
+        }
+    }
+}
+
 /// Runs a scenario; `progress` is told the simulated fraction done now and then.
 pub fn simulate(
     sys: &System,
@@ -210,6 +272,13 @@ pub fn simulate_probe(
     };
     let drive = drive_of(sys);
     let locked = opts.controller == ControllerKind::None;
+    // A tracked source (the stability probe linearizes about the fixed design pose).
+    let track = match &scn.tracking {
+        Some(spec) if !probe.quiet && probe.perturbation == 0.0 => {
+            Some(Track::new(sys, spec, opts.duration)?)
+        }
+        _ => None,
+    };
     // The mechanics the integrator steps: the scenario's model, or with moving cables
     // the car's model whose point loads are the chains' end forces (allocated once).
     let chain_sys = sys.chains.as_ref();
@@ -329,6 +398,9 @@ pub fn simulate_probe(
         bandwidth_hz: scn.actuator.bandwidth_hz,
         max_speed: scn.actuator.max_speed,
     });
+    if let Some(tr) = &track {
+        controller = controller.with_path(tr.path);
+    }
     let mut imu = None;
     let mut tracker = None;
     if opts.controller == ControllerKind::Fused {
@@ -432,8 +504,12 @@ pub fn simulate_probe(
         receivers: !locked,
         limits: model.geometry.limits().map(|l| (l.min, l.max)),
     };
+    let mut winches = WinchLog::new(&mech);
     for k in 0..steps {
         let t = k as f64 * h;
+        if let Some(tr) = &track {
+            winches.drive(tr, &mut mech, &state.car.snapshot(), t, h);
+        }
         let car_before = state.car.pose();
         sensor.sample(t, &car_before);
         while let Some(s) = sensor.deliver(t) {
@@ -479,7 +555,7 @@ pub fn simulate_probe(
         let (cs, ps) = (state.car.snapshot(), state.platform.snapshot());
         monitor.drift = monitor.drift.max(rep.length_drift);
         let tmin = if chains.is_empty() {
-            monitor.cables(model, &cs)
+            monitor.cables(&mech, &cs)
         } else {
             monitor.tensions(chains.iter().map(CableChain::min_tension))
         };
@@ -490,11 +566,15 @@ pub fn simulate_probe(
             legs_acc[i].add(rep.leg_forces[i], (lengths[i] - lengths_before[i]) / h, h);
         }
         let ring2 = model.ring2_pose(&state.platform.pose());
-        let (bo, br, bp, bang) = angle_deg(&sys.design.car, &state.car.pose());
-        let (po, pr, pp, pang) = angle_deg(&sys.target, &ring2);
+        let (target, planned_car) = match &track {
+            Some(tr) => (tr.path.target(tn), tr.path.car(tn)),
+            None => (sys.target, sys.design.car),
+        };
+        let (bo, br, bp, bang) = angle_deg(&planned_car, &state.car.pose());
+        let (po, pr, pp, pang) = angle_deg(&target, &ring2);
         if tn >= opts.settle - 1e-9 {
             monitor.motion((bp, bang), (pp, pang));
-            let needed = (state.car.pose() * model.mount).inverse() * sys.target;
+            let needed = (state.car.pose() * model.mount).inverse() * target;
             workspace.observe(&model.geometry, tn, &needed);
         }
         if energy_applies && ((k + 1) % scn.simulation.energy_every == 0 || k + 1 == steps) {
@@ -504,7 +584,7 @@ pub fn simulate_probe(
                     e += ch.energy();
                     w += ch.work_end() + ch.work_nc();
                 }
-                monitor.energy(kin, pot + e, state.work + w);
+                monitor.energy(kin, pot + e, state.work + w + winches.work);
             }
         }
         // A probe run exchanges micro-joules: its energy residual is rounding, not a check.
@@ -563,6 +643,7 @@ pub fn simulate_probe(
         max_constraint_drift_m: monitor.drift,
         seed: opts.seed,
         step_s: h,
+        tracking: track.as_ref().map(|tr| winches.metrics(tr, steps as f64 * h)),
     };
     Ok(Run { summary, records })
 }

@@ -50,7 +50,8 @@ struct MjcfArgs {
     /// neither this nor --scenario is given.
     #[arg(long, conflicts_with = "scenario")]
     geometry: Option<PathBuf>,
-    /// Scenario file (TOML) or built-in scenario name (fast-feed): the geometry under
+    /// Scenario file (TOML) or built-in scenario name (fast-feed, fast-feed-tracking,
+    /// fast-feed-chain): the geometry under
     /// `[robot]`, masses from `[platform]`, `[legs]`, `[car]` and `[mount]`, gravity from
     /// `[environment]`.
     #[arg(long)]

@@ -25,7 +25,8 @@ use stewart_suspension::SuspensionError;
 /// Options shared by a run and a comparison.
 #[derive(clap::Args, Clone, Debug)]
 pub struct CommonArgs {
-    /// Scenario file (default: the built-in `fast-feed`).
+    /// Scenario file or built-in name: `fast-feed` (the default), `fast-feed-tracking`
+    /// (tracking a source), `fast-feed-chain` (recalibrated on moving cables).
     #[arg(long)]
     scenario: Option<PathBuf>,
     /// Seed of the wind and the sensor noise (default: the scenario's).
@@ -428,6 +429,18 @@ fn actuator_lines(run: &Run) -> String {
     use std::fmt::Write;
     let s = &run.summary;
     let mut out = String::new();
+    if let Some(t) = &s.tracking {
+        let _ = writeln!(
+            out,
+            "tracking a source at the sidereal rate: the sky turned {:.3} deg, the receivers' target moved {:.3} m along the focal surface at up to {:.1} mm/s; winches up to {:.3} m of travel at up to {:.1} mm/s, {:.1} kJ of work",
+            t.angle_deg,
+            t.target_distance_m,
+            t.target_speed_m_s * 1e3,
+            t.max_winch_travel_m,
+            t.max_winch_speed_m_s * 1e3,
+            t.winch_work_j / 1e3
+        );
+    }
     let w = &s.workspace;
     let _ = writeln!(
         out,

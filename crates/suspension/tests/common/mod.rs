@@ -24,6 +24,10 @@ fn section<T: serde::de::DeserializeOwned>(t: &toml::Table, key: &str) -> T {
 /// The text of `fast-feed-chain`, `fast-feed` recalibrated on moving cables.
 pub const FAST_FEED_CHAIN: &str = include_str!("../../../../scenarios/fast-feed-chain.toml");
 
+/// The text of `fast-feed-tracking`, `fast-feed` tracking a source.
+pub const FAST_FEED_TRACKING: &str =
+    include_str!("../../../../scenarios/fast-feed-tracking.toml");
+
 /// The `fast-feed` scenario as the library sees it.
 pub fn reference() -> Scenario {
     parse(FAST_FEED)
@@ -64,6 +68,9 @@ pub fn parse(text: &str) -> Scenario {
         control: section(&t, "control"),
         simulation: section(&t, "simulation"),
         base_motion: None,
+        tracking: t
+            .get("tracking")
+            .map(|v| v.clone().try_into().expect("[tracking]")),
     }
 }
 
