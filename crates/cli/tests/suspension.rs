@@ -519,3 +519,72 @@ fn moving_cables_too_coarse_a_step_stop_with_exit_1() {
         "{err}"
     );
 }
+
+#[test]
+fn a_tracked_run_reports_its_track_and_bad_tracking_is_one_clear_line() {
+    let v = json_of(&[
+        "suspension",
+        "--scenario",
+        "fast-feed-tracking",
+        "--duration",
+        "5",
+        "--json",
+    ]);
+    check_summary(&v);
+    assert_eq!(v["scenario"], "fast-feed-tracking");
+    for key in [
+        "sidereal_rate_rad_s",
+        "angle_deg",
+        "target_distance_m",
+        "target_speed_m_s",
+        "max_winch_travel_m",
+        "max_winch_speed_m_s",
+        "winch_work_j",
+    ] {
+        number(&v, &["tracking", key]);
+    }
+    // 5 s of the 30 s ramp: θ = ω (t/2 − T/(2π) sin(πt/T)).
+    let (t, tr) = (5.0_f64, 30.0_f64);
+    let theta = 7.292115e-5
+        * (0.5 * t - tr / (2.0 * std::f64::consts::PI) * (std::f64::consts::PI * t / tr).sin());
+    let angle = number(&v, &["tracking", "angle_deg"]);
+    assert!((angle - theta.to_degrees()).abs() < 1e-12, "{angle}");
+    assert!(json_of(&["suspension", "--duration", "2", "--json"])
+        .get("tracking")
+        .is_none());
+    one_line_error(
+        &[
+            "suspension",
+            "--scenario",
+            "fast-feed-tracking",
+            "--cables",
+            "chain",
+        ],
+        2,
+        "tracking: the winches drive the quasi-static cables",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let builtin = include_str!("../../../scenarios/fast-feed-tracking.toml");
+    let bad = dir.path().join("latitude.toml");
+    fs::write(
+        &bad,
+        builtin.replace("latitude_deg = 25.647", "latitude_deg = 95"),
+    )
+    .unwrap();
+    one_line_error(
+        &["suspension", "--scenario", bad.to_str().unwrap()],
+        2,
+        "tracking.latitude_deg = 95",
+    );
+    let shaken = dir.path().join("shaken.toml");
+    fs::write(
+        &shaken,
+        format!("{builtin}\n[base_motion]\namplitude_m = [0.1, 0.0, 0.0]\nfrequency_hz = 0.1\n"),
+    )
+    .unwrap();
+    one_line_error(
+        &["suspension", "--scenario", shaken.to_str().unwrap()],
+        2,
+        "tracking: a tracked run hangs the car from its winched cables",
+    );
+}
