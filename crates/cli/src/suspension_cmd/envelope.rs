@@ -19,7 +19,7 @@ use stewart_suspension::SuspensionError;
 /// Arguments of `stewart suspension envelope`.
 #[derive(clap::Args, Debug)]
 pub struct EnvelopeArgs {
-    /// Scenario file (default: the built-in `fast-feed`).
+    /// Scenario file or built-in name (default: the built-in `fast-feed`).
     #[arg(long)]
     scenario: Option<PathBuf>,
     /// Controllers, comma-separated, or `all`: none, pd, pd-predict, kalman, fused
