@@ -683,13 +683,14 @@ fn suspension_file(
 }
 
 /// `suspension_view(kind, value, origin, base_offset, base_rotation_deg, platform_error,
-/// platform_rotation_error_deg, points)`: the 3D scene at every row of a suspension run's
+/// platform_rotation_error_deg, points, time)`: the 3D scene at every row of a suspension run's
 /// time series (`(T, 3)` columns of `timeseries.csv`): the joints of both rings
 /// `(T, 6, 3)`, every cable's shape `(T, C, points, 3)` (NaN where its catenary has no
 /// solution), the anchors `(C, 3)`, the cables' kinds, and the car's design position
-/// `origin` (3,), all global, m.
+/// `origin` (3,), all global, m. `time` `(T,)`, the records' times, places a tracked
+/// run's rows on its path (and is needed for one).
 #[pyfunction]
-#[pyo3(signature = (kind, value, origin, base_offset, base_rotation_deg, platform_error, platform_rotation_error_deg, points = 24))]
+#[pyo3(signature = (kind, value, origin, base_offset, base_rotation_deg, platform_error, platform_rotation_error_deg, points = 24, time = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn suspension_view<'py>(
     py: Python<'py>,
@@ -701,6 +702,7 @@ pub fn suspension_view<'py>(
     platform_error: PyReadonlyArrayDyn<'py, f64>,
     platform_rotation_error_deg: PyReadonlyArrayDyn<'py, f64>,
     points: usize,
+    time: Option<PyReadonlyArrayDyn<'py, f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     use stewart_suspension::view;
     let file = suspension_file(kind, value, origin)?;
@@ -733,18 +735,47 @@ pub fn suspension_view<'py>(
     if !(2..=1000).contains(&points) {
         return Err(Fail::input(format!("points = {points} must lie between 2 and 1000")).into());
     }
+    let times: Vec<f64> = match &time {
+        None => Vec::new(),
+        Some(a) => {
+            if a.shape() != [rows] {
+                return Err(Fail::input(format!(
+                    "time: shape {} must be ({rows},)",
+                    crate::arrays::shape_text(a.shape())
+                ))
+                .into());
+            }
+            let v = a
+                .as_slice()
+                .map_err(|_| Fail::input("time: the array must be C-contiguous".to_string()))?;
+            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                return Err(Fail::input(format!("time: {x} must be a finite number")).into());
+            }
+            v.to_vec()
+        }
+    };
+    if times.is_empty() && rows > 0 && file.scenario.tracking.is_some() {
+        return Err(Fail::input(
+            "time: a tracked scenario's view needs the records' times (its target and cables move)"
+                .to_string(),
+        )
+        .into());
+    }
     let row = |v: &[f64], k: usize| [v[3 * k], v[3 * k + 1], v[3 * k + 2]];
     let (sys, ring1, ring2, cables) = py.detach(|| -> Res<_> {
         let sys = stewart_suspension::build::build(&file.scenario)
             .map_err(|e| suspension_error(&origin, e))?;
+        let duration = times.iter().copied().fold(0.0, f64::max);
+        let frames = view::Frames::new(&sys, duration).map_err(|e| suspension_error(&origin, e))?;
         let nc = sys.model.cables.len();
         let mut ring1 = Vec::with_capacity(rows * 18);
         let mut ring2 = Vec::with_capacity(rows * 18);
         let mut cables = Vec::with_capacity(rows * nc * points * 3);
         for k in 0..rows {
-            let car = view::car_pose(&sys, row(data[0], k), row(data[1], k));
-            let r2 = view::ring2_pose(&sys, row(data[2], k), row(data[3], k));
-            let s = view::scene(&sys, &car, &r2, points);
+            let t = times.get(k).copied().unwrap_or(0.0);
+            let car = frames.car_pose(t, row(data[0], k), row(data[1], k));
+            let r2 = frames.ring2_pose(t, row(data[2], k), row(data[3], k));
+            let s = frames.scene(t, &car, &r2, points);
             ring1.extend(s.ring1_joints.iter().flat_map(|p| [p.x, p.y, p.z]));
             ring2.extend(s.ring2_joints.iter().flat_map(|p| [p.x, p.y, p.z]));
             for c in &s.cables {

@@ -120,3 +120,14 @@ def test_python_m_stewart_viz_reads_the_binary_files(binary, tmp_path) -> None:
     assert columns_of(df, "/world/cables") and columns_of(df, "/world/robot/receiver")
     p = subprocess.run([sys.executable, "-m", "stewart.viz", str(tmp_path / "nothing")], capture_output=True, text=True)
     assert p.returncode == 2 and p.stderr.startswith("error: ")
+
+
+def test_a_tracked_run_is_drawn_on_its_path() -> None:
+    r = stewart.suspension("fast-feed-tracking", duration=20.0)
+    assert r.summary["tracking"]["target_distance_m"] > 0.03
+    v = r.view(points=6)
+    drawn = np.linalg.norm(v["ring2_joints"] - v["ring1_joints"], axis=2)
+    want = np.column_stack([r.timeseries[f"l{i + 1}_m"] for i in range(6)])
+    np.testing.assert_allclose(drawn, want, rtol=0, atol=1e-9)
+    n = len(r.timeseries["time_s"])
+    np.testing.assert_allclose(v["cables"][:, :, -1], np.broadcast_to(v["anchors"], (n, 12, 3)), atol=1e-6)

@@ -10,6 +10,7 @@
 //! [`crate::chain_coupling`] (the car, the chains, the car again), the start the coupled
 //! equilibrium, and the energy balance counts the chains' energy and work.
 
+use crate::body::Snapshot;
 use crate::build::System;
 use crate::cable_chain::CableChain;
 use crate::chain_coupling::{coupled_equilibrium, settle_at};
@@ -29,7 +30,6 @@ use crate::state::State;
 use crate::statics::{equilibrium, Hold};
 use crate::tracking::{Track, TrackingMetrics, SIDEREAL_RATE};
 use crate::wind::{WindField, WindParams};
-use crate::body::Snapshot;
 use nalgebra::{Isometry3, Vector3};
 
 /// What to run.
@@ -643,7 +643,9 @@ pub fn simulate_probe(
         max_constraint_drift_m: monitor.drift,
         seed: opts.seed,
         step_s: h,
-        tracking: track.as_ref().map(|tr| winches.metrics(tr, steps as f64 * h)),
+        tracking: track
+            .as_ref()
+            .map(|tr| winches.metrics(tr, steps as f64 * h)),
     };
     Ok(Run { summary, records })
 }

@@ -70,7 +70,8 @@ impl SkyPath {
         let w = SIDEREAL_RATE;
         if t < self.ramp {
             let tr = self.ramp;
-            w * (0.5 * t - tr / (2.0 * std::f64::consts::PI) * (std::f64::consts::PI * t / tr).sin())
+            w * (0.5 * t
+                - tr / (2.0 * std::f64::consts::PI) * (std::f64::consts::PI * t / tr).sin())
         } else {
             w * (t - 0.5 * self.ramp)
         }

@@ -375,3 +375,49 @@ fn stability_agrees_with_time_domain_runs() {
             .meets_spec
     );
 }
+
+#[test]
+#[ignore = "long: the delay margin against time-domain runs in the wind (release)"]
+fn the_delay_margin_is_where_time_domain_runs_start_to_diverge() {
+    use stewart_suspension::sim::{simulate_probe, Probe};
+    use stewart_suspension::stability::{analyse, growth_rate};
+    let sys = common::system(&common::reference());
+    let h = 1.0 / sys.scenario.control.rate_hz;
+    let s = analyse(&sys, ControllerKind::Fused, true).unwrap();
+    let stable = (s.delay_margin_s.unwrap() / h).round() as usize;
+    let unstable = (s.unstable_delay_s.unwrap() / h).round() as usize;
+    assert_eq!(unstable, stable + 1);
+    // The whole run, in the wind with the sensors' noise, with the actuation delayed by
+    // the margin and by one period more.
+    let run = |delay: usize| {
+        let opts = RunOptions {
+            controller: ControllerKind::Fused,
+            duration: 600.0,
+            seed: 1,
+            settle: 0.0,
+        };
+        let probe = Probe {
+            quiet: false,
+            perturbation: 0.0,
+            actuation_delay: delay,
+        };
+        simulate_probe(&sys, &opts, &probe, &mut |_| {}, &mut |_, _| true)
+    };
+    for d in [stable, unstable] {
+        eprintln!(
+            "delay {d} periods: growth {:+.4} 1/s",
+            growth_rate(&sys, ControllerKind::Fused, d, 120.0).unwrap()
+        );
+    }
+    match run(stable) {
+        Ok(r) => eprintln!("at the margin: {:?}", r.summary.platform),
+        Err(e) => panic!("at the margin ({stable} periods) the run diverged: {e}"),
+    }
+    match run(unstable) {
+        Ok(r) => panic!(
+            "one period past the margin ({unstable}) the run stayed bounded: {:?}",
+            r.summary.platform
+        ),
+        Err(e) => eprintln!("past the margin: {e}"),
+    }
+}

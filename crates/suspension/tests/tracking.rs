@@ -28,8 +28,7 @@ fn the_tracking_file_is_fast_feed_with_a_track() {
 }
 
 #[test]
-fn the_target_moves_over_the_focal_surface_at_the_sidereal_rate_and_keeps_pointing_at_the_centre(
-) {
+fn the_target_moves_over_the_focal_surface_at_the_sidereal_rate_and_keeps_pointing_at_the_centre() {
     let scn = tracking();
     let spec = scn.tracking.clone().unwrap();
     let track = track_of(&scn, 600.0);
@@ -51,16 +50,26 @@ fn the_target_moves_over_the_focal_surface_at_the_sidereal_rate_and_keeps_pointi
         // The radius turns about the polar axis: its angle from the zenith's radius.
         let theta = p.angle(t);
         let cos_alpha = phi.sin().powi(2) + phi.cos().powi(2) * theta.cos();
-        assert!((r.dot(&r0) / (radius * radius) - cos_alpha).abs() < 1e-13, "t = {t}");
+        assert!(
+            (r.dot(&r0) / (radius * radius) - cos_alpha).abs() < 1e-13,
+            "t = {t}"
+        );
         if t >= ramp {
-            assert!((theta - SIDEREAL_RATE * (t - 0.5 * ramp)).abs() < 1e-15, "t = {t}");
+            assert!(
+                (theta - SIDEREAL_RATE * (t - 0.5 * ramp)).abs() < 1e-15,
+                "t = {t}"
+            );
         }
     }
     // Speed ω r cos φ after the ramp, towards the east (the source moves west).
     let (a, b) = (p.target(299.0), p.target(301.0));
     let v = (b.translation.vector - a.translation.vector) / 2.0;
     let speed = SIDEREAL_RATE * radius * phi.cos();
-    assert!((v.norm() / speed - 1.0).abs() < 1e-9, "{} vs {speed}", v.norm());
+    assert!(
+        (v.norm() / speed - 1.0).abs() < 1e-9,
+        "{} vs {speed}",
+        v.norm()
+    );
     assert!((p.peak_speed() / speed - 1.0).abs() < 1e-12);
     assert!(v.x > 0.999 * v.norm(), "{v:?}");
     // The ramp starts from rest: the angle's rate is zero at t = 0 and ω after it.
@@ -100,7 +109,11 @@ fn the_winches_hang_the_car_on_its_planned_path() {
     // At the start, the winches' lengths are the design cut's.
     for (i, c) in sys.model.cables.iter().enumerate() {
         let (l, rate) = track.winch(i, 0.0);
-        assert!((l - c.unstretched).abs() < 1e-9, "cable {i}: {l} vs {}", c.unstretched);
+        assert!(
+            (l - c.unstretched).abs() < 1e-9,
+            "cable {i}: {l} vs {}",
+            c.unstretched
+        );
         assert!(rate.abs() < 1e-6, "cable {i} starts at {rate} m/s");
     }
     // Still air, ring 2 held on its target: the winched cables put the car where the
@@ -108,7 +121,13 @@ fn the_winches_hang_the_car_on_its_planned_path() {
     // Hermite curve's error: 5e-12 m at constant rate, 8.9 µm within the ramp, whose
     // rate changes over 30 s against 5 s waypoints).
     let p = &track.path;
-    for (t, tol) in [(100.0, 1e-9), (300.0, 1e-9), (600.0, 1e-9), (302.5, 1e-9), (12.5, 2e-5)] {
+    for (t, tol) in [
+        (100.0, 1e-9),
+        (300.0, 1e-9),
+        (600.0, 1e-9),
+        (302.5, 1e-9),
+        (12.5, 2e-5),
+    ] {
         let mut model = sys.model.clone();
         for (i, c) in model.cables.iter_mut().enumerate() {
             c.unstretched = track.winch(i, t).0;
@@ -126,7 +145,10 @@ fn the_winches_hang_the_car_on_its_planned_path() {
         .unwrap();
         let off = (eq.car.translation.vector - car.translation.vector).norm();
         let tilt = eq.car.rotation.angle_to(&car.rotation);
-        assert!(off < tol && tilt < tol, "t = {t}: {off} m, {tilt} rad off the plan");
+        assert!(
+            off < tol && tilt < tol,
+            "t = {t}: {off} m, {tilt} rad off the plan"
+        );
     }
     // The winches turn slowly: the path moves a few metres in ten minutes.
     let speed = (0..sys.model.cables.len())

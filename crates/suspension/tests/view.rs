@@ -59,3 +59,70 @@ fn at_the_design_pose_the_legs_are_nominal_and_the_cables_reach_their_anchors() 
         assert!(first.dot(&pull) > 1.0 - 1e-4, "{first} vs {pull}");
     }
 }
+
+#[test]
+fn a_tracked_run_is_rebuilt_on_its_path_with_the_winched_cables() {
+    use stewart_suspension::config::ControllerKind;
+    use stewart_suspension::sim::{simulate, RunOptions};
+    use stewart_suspension::view::Frames;
+    let scn = common::parse(common::FAST_FEED_TRACKING);
+    let sys = common::system(&scn);
+    let opts = RunOptions {
+        controller: ControllerKind::Fused,
+        duration: 60.0,
+        seed: 2,
+        settle: 0.0,
+    };
+    let run = simulate(&sys, &opts, &mut |_| {}).unwrap();
+    let frames = Frames::new(&sys, opts.duration).unwrap();
+    let h = 1.0 / scn.control.rate_hz;
+    let track = stewart_suspension::tracking::Track::new(
+        &sys,
+        scn.tracking.as_ref().unwrap(),
+        opts.duration,
+    )
+    .unwrap();
+    let mut moved: f64 = 0.0;
+    for r in run.records.iter().step_by(50) {
+        let car = frames.car_pose(r.time, r.base_offset, r.base_rotation_deg);
+        let ring2 = frames.ring2_pose(r.time, r.platform_error, r.platform_rotation_error_deg);
+        let s = frames.scene(r.time, &car, &ring2, 9);
+        // The legs between the rebuilt rings have the recorded lengths.
+        for i in 0..6 {
+            let l = (s.ring2_joints[i] - s.ring1_joints[i]).norm();
+            assert!((l - r.lengths[i]).abs() < 1e-9, "t = {}: leg {i}", r.time);
+        }
+        // The cables at the winches' lengths: the smallest tension is the recorded one, less
+        // the cables' damping on the moving car that the record includes (8e-4 at most
+        // here; the design lengths would miss by the winches' travel times EA/L).
+        let snap = BodyState::at_rest(&car).snapshot();
+        let tmin = sys
+            .model
+            .cables
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let mut c = c.clone();
+                c.unstretched = track.winch(i, r.time - 0.5 * h).0;
+                c.state(&snap).unwrap().tension
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (tmin / r.min_tension - 1.0).abs() < 2e-3,
+            "t = {}: {tmin} vs {}",
+            r.time,
+            r.min_tension
+        );
+        for (c, pts) in sys.model.cables.iter().zip(&s.cables) {
+            assert!((pts[8] - c.anchor).norm() < 1e-6, "t = {}", r.time);
+        }
+        moved = moved.max((car.translation.vector - sys.design.car.translation.vector).norm());
+    }
+    assert!(moved > 0.4, "the car moved {moved} m");
+    // A fixed pointing's frames are the plain reconstruction.
+    let fixed = common::system(&common::reference());
+    let f = Frames::new(&fixed, 10.0).unwrap();
+    let (dp, dr) = ([0.1, -0.2, 0.05], [0.5, -0.3, 0.2]);
+    assert_eq!(f.car_pose(3.0, dp, dr), car_pose(&fixed, dp, dr));
+    assert_eq!(f.ring2_pose(3.0, dp, dr), ring2_pose(&fixed, dp, dr));
+}

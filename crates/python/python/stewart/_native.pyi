@@ -110,4 +110,5 @@ def suspension_view(
     platform_error: _F64,
     platform_rotation_error_deg: _F64,
     points: int = ...,
+    time: Optional[_F64] = ...,
 ) -> Dict[str, Any]: ...

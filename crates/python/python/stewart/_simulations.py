@@ -156,6 +156,7 @@ class SuspensionResult:
                 cols(["platform_ex_m", "platform_ey_m", "platform_ez_m"]),
                 cols(["platform_rx_deg", "platform_ry_deg", "platform_rz_deg"]),
                 int(points),
+                np.ascontiguousarray(np.asarray(ts["time_s"], dtype=float)),
             )
         )
 
@@ -218,8 +219,9 @@ def suspension(
     duration: Optional[float] = None,
 ) -> SuspensionResult:
     """Runs the receiver platform on the cable-suspended cabin in the wind, as
-    ``stewart suspension`` does: ``scenario`` (``fast-feed``, a file or a dict),
-    ``controller`` (``none``, ``pd``, ``pd-predict`` or ``kalman``), ``seed`` and
+    ``stewart suspension`` does: ``scenario`` (``fast-feed``, ``fast-feed-tracking``,
+    ``fast-feed-chain``, a file or a dict), ``controller`` (``none``, ``pd``,
+    ``pd-predict``, ``kalman`` or ``fused``), ``seed`` and
     ``duration`` (s) overriding the scenario's.
 
     >>> import stewart

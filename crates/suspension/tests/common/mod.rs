@@ -25,8 +25,7 @@ fn section<T: serde::de::DeserializeOwned>(t: &toml::Table, key: &str) -> T {
 pub const FAST_FEED_CHAIN: &str = include_str!("../../../../scenarios/fast-feed-chain.toml");
 
 /// The text of `fast-feed-tracking`, `fast-feed` tracking a source.
-pub const FAST_FEED_TRACKING: &str =
-    include_str!("../../../../scenarios/fast-feed-tracking.toml");
+pub const FAST_FEED_TRACKING: &str = include_str!("../../../../scenarios/fast-feed-tracking.toml");
 
 /// The `fast-feed` scenario as the library sees it.
 pub fn reference() -> Scenario {
