@@ -62,15 +62,7 @@ fn bench(c: &mut Criterion) {
         use stewart_climb::sensor::Echo;
         let clamped = [Echo::Range(0.16); 3];
         let moving = [Echo::Range(0.163), Echo::Range(0.1585), Echo::Range(0.1585)];
-        let mut planner = stewart_climb::planner::Planner::new(
-            &setup.geometry,
-            setup.limits,
-            setup.joints,
-            &setup.rangers,
-            &setup.config,
-            setup.start,
-        )
-        .unwrap();
+        let mut planner = stewart_climb::planner::Planner::for_setup(&setup).unwrap();
         c.bench_function(name, |b| {
             b.iter(|| {
                 planner.begin_semicycle(stewart_climb::rings::Ring::Two, &clamped);

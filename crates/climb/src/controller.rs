@@ -238,15 +238,7 @@ impl Controller {
     /// A failed link ends the run with the error (nothing more can be sent).
     pub fn run(&self, link: &mut dyn Link) -> Result<StopReason, LinkError> {
         let s = &self.setup;
-        let mut planner = Planner::new(
-            &s.geometry,
-            s.limits,
-            s.joints,
-            &s.rangers,
-            &s.config,
-            s.start,
-        )
-        .map_err(|e| {
+        let mut planner = Planner::for_setup(s).map_err(|e| {
             LinkError::Protocol(format!(
                 "the constraint formulation cannot model this robot: {e}"
             ))

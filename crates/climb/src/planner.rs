@@ -376,6 +376,19 @@ pub struct Planner<'a> {
 }
 
 impl<'a> Planner<'a> {
+    /// The planner of a controller's setup (the robot the hello described, the climb's
+    /// settings, the first FK guess): [`Planner::new`] with the setup's fields.
+    pub fn for_setup(setup: &'a crate::protocol::ControllerSetup) -> Result<Self, fk::FkError> {
+        Planner::new(
+            &setup.geometry,
+            setup.limits,
+            setup.joints,
+            &setup.rangers,
+            &setup.config,
+            setup.start,
+        )
+    }
+
     /// A planner for robot `g` (with its stroke and joint ranges), starting from a known
     /// kinematic pose (the installation pose, also the first FK guess). Fails only if the
     /// constraint formulation is asked for (`fk = "constraints"` or

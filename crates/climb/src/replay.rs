@@ -108,15 +108,8 @@ pub struct ReplayedStep {
 /// Replays `steps` (in the order logged) on a planner built from `setup`; one answer per
 /// step. Fails only if the planner cannot be built for the setup's robot.
 pub fn replay(setup: &ControllerSetup, steps: &[LoggedStep]) -> Result<Vec<ReplayedStep>, String> {
-    let mut planner = Planner::new(
-        &setup.geometry,
-        setup.limits,
-        setup.joints,
-        &setup.rangers,
-        &setup.config,
-        setup.start,
-    )
-    .map_err(|e| format!("the constraint formulation cannot model this robot: {e}"))?;
+    let mut planner = Planner::for_setup(setup)
+        .map_err(|e| format!("the constraint formulation cannot model this robot: {e}"))?;
     let mut semicycle = None;
     // The semicycle's recovery ladder and the next action to try in it.
     let mut ladder: Vec<Recovery> = Vec::new();

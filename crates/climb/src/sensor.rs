@@ -83,7 +83,7 @@ pub fn true_range(
 
 /// A reading of ranger `k`: the true range with Gaussian noise, rounded to the resolution,
 /// then checked against the blind zone and the maximum range; lost at random with the
-/// dropout probability.
+/// dropout probability ([`reading`]).
 pub fn measure(
     s: &Structure,
     ring: &Isometry3<f64>,
@@ -92,13 +92,21 @@ pub fn measure(
     hint: f64,
     rng: &mut ChaCha8Rng,
 ) -> Echo {
-    // Draw the random numbers first so the noise sequence does not depend on the geometry.
+    let d = true_range(s, ring, r, k, r.max_range * 1.5 + 0.1, hint);
+    reading(d, r, r.max_range, rng)
+}
+
+/// What a ranger of `r` reads of the true range `d` (`None`: no surface in its beam): lost
+/// at random with the dropout probability, else `d` with Gaussian noise rounded to the
+/// resolution, lost in the blind zone and beyond `max_range`. The two random numbers are
+/// drawn first, whatever the geometry, so that the noise sequence does not depend on it.
+pub fn reading(d: Option<f64>, r: &Rangers, max_range: f64, rng: &mut ChaCha8Rng) -> Echo {
     let dropout = rng.random::<f64>() < r.lost_echo_probability;
     let noise: f64 = StandardNormal.sample(rng);
     if dropout {
         return Echo::Lost(LostEcho::Dropout);
     }
-    let Some(d) = true_range(s, ring, r, k, r.max_range * 1.5 + 0.1, hint) else {
+    let Some(d) = d else {
         return Echo::Lost(LostEcho::OutOfRange);
     };
     let mut m = d + r.noise_sigma * noise;
@@ -107,7 +115,7 @@ pub fn measure(
     }
     if m < r.min_range {
         Echo::Lost(LostEcho::Blind)
-    } else if m > r.max_range {
+    } else if m > max_range {
         Echo::Lost(LostEcho::OutOfRange)
     } else {
         Echo::Range(m)

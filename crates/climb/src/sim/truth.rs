@@ -12,7 +12,7 @@ use crate::robot::Robot;
 use crate::sensor::{measure_ring, Echo};
 use crate::structure::Structure;
 use nalgebra::Isometry3;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use stewart_kinematics::{fk, joint_angles, leg_lengths, LegLimits};
@@ -229,24 +229,15 @@ impl<'a> Sim<'a> {
     /// plane `ground_clearance` below the structure's first point, square to its first
     /// tangent), with the rangers' noise, resolution, blind zone and dropouts.
     pub(super) fn sense_ground(&mut self) -> Option<f64> {
-        let r = self.robot.rangers;
-        let dropout = self.rng.random::<f64>() < r.lost_echo_probability;
-        let noise: f64 = StandardNormal.sample(&mut self.rng);
+        let r = &self.robot.rangers;
         let foot = self.s.frame_at(0.0);
         let normal = foot.rotation * nalgebra::Vector3::z();
         let plane = foot.translation.vector - normal * self.cfg.ground_clearance;
         let ring = &self.world[0];
         let down = -(ring.rotation * nalgebra::Vector3::z());
         let cos = down.dot(&-normal);
-        if dropout || cos < 0.5 {
-            return None;
-        }
-        let d = (ring.translation.vector - plane).dot(&normal) / cos;
-        let mut m = d + r.noise_sigma * noise;
-        if r.resolution > 0.0 {
-            m = (m / r.resolution).round() * r.resolution;
-        }
-        (m >= r.min_range && m <= r.ground_max_range).then_some(m)
+        let d = (cos >= 0.5).then(|| (ring.translation.vector - plane).dot(&normal) / cos);
+        crate::sensor::reading(d, r, r.ground_max_range, &mut self.rng).range()
     }
 
     pub(super) fn sense(&mut self, r: Ring) -> [Echo; 3] {
