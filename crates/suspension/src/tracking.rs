@@ -28,6 +28,7 @@
 //! as the winches' work, exactly as the model applies it.
 
 use crate::build::{gravity_wrench, System};
+use crate::cable::Cable;
 use crate::cable_design::cut;
 pub use crate::config::TrackingSpec;
 use crate::error::SuspensionError;
@@ -167,6 +168,20 @@ impl Track {
     /// The interval of the waypoints, s.
     pub fn waypoint_interval(&self) -> f64 {
         self.step
+    }
+
+    /// `cables` as the winches held them over the control period of length `h` that
+    /// ended at `time` (each at the length of the period's midpoint; no warm start).
+    pub fn cables_at(&self, cables: &[Cable], time: f64, h: f64) -> Vec<Cable> {
+        cables
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Cable {
+                unstretched: self.winch(i, time - 0.5 * h).0,
+                warm: None,
+                ..c.clone()
+            })
+            .collect()
     }
 
     /// Number of cables the winches drive.

@@ -130,19 +130,7 @@ impl<'a> Frames<'a> {
             return scene(self.sys, car, ring2, points);
         };
         let h = 1.0 / self.sys.scenario.control.rate_hz;
-        let cables: Vec<_> = self
-            .sys
-            .model
-            .cables
-            .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                let mut c = c.clone();
-                c.unstretched = track.winch(i, time - 0.5 * h).0;
-                c.warm = None;
-                c
-            })
-            .collect();
+        let cables = track.cables_at(&self.sys.model.cables, time, h);
         scene_with(self.sys, &cables, car, ring2, points)
     }
 }

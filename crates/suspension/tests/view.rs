@@ -96,16 +96,10 @@ fn a_tracked_run_is_rebuilt_on_its_path_with_the_winched_cables() {
         // the cables' damping on the moving car that the record includes (8e-4 at most
         // here; the design lengths would miss by the winches' travel times EA/L).
         let snap = BodyState::at_rest(&car).snapshot();
-        let tmin = sys
-            .model
-            .cables
+        let tmin = track
+            .cables_at(&sys.model.cables, r.time, h)
             .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                let mut c = c.clone();
-                c.unstretched = track.winch(i, r.time - 0.5 * h).0;
-                c.state(&snap).unwrap().tension
-            })
+            .map(|c| c.state(&snap).unwrap().tension)
             .fold(f64::INFINITY, f64::min);
         assert!(
             (tmin / r.min_tension - 1.0).abs() < 2e-3,
