@@ -284,6 +284,15 @@ pub fn simulate_probe(
     let chain_sys = sys.chains.as_ref();
     let mut chains: Vec<CableChain> = chain_sys.map(|c| c.chains.clone()).unwrap_or_default();
     let mut mech: Model = chain_sys.map_or_else(|| sys.model.clone(), |c| c.model.clone());
+    if probe.quiet {
+        // The loop is linearized about its operating state, in which the legs slide (0.1 to
+        // 1 m/s against the friction's 0.01 m/s smoothing): the Coulomb force then has a
+        // constant magnitude and no slope. About rest its smoothing's slope, F_c / 0.01 m/s,
+        // would count as a damper that no moving leg has.
+        if let Some(f) = &mut mech.friction {
+            f.coulomb = 0.0;
+        }
+    }
     let mut state = match &drive {
         Drive::Suspended => {
             let hold = if locked {

@@ -11,7 +11,15 @@
 //! writing them as one vector. The size is the car's deviation from its start plus the
 //! receivers' error (m + rad); its growth rate is the slope of the logarithm of its
 //! one-second maxima over the horizon (after the first two seconds), which averages out
-//! the beating of the close suspension modes.
+//! the beating of the close suspension modes. A perturbation that grows a thousandfold
+//! ([`GROWTH_CAP`]) stops the probe at `t`; its growth rate is then at least
+//! `ln(1000) / t`.
+//!
+//! The operating state the loop is linearized about has the legs sliding (0.1 to 1 m/s
+//! in the wind, against the friction's 0.01 m/s smoothing), so the probe drops the
+//! friction's Coulomb part, whose magnitude is then constant: about rest its smoothing's
+//! slope would act as a 150 kN·s/m damper in each leg that no moving leg has, and the
+//! probe would report a delay margin that runs in the wind do not have.
 //!
 //! The resolution of the slope over a 40 s horizon is about ±0.01 s⁻¹ (a doubling or
 //! halving time of 70 s); a loop counts as unstable when the growth rate exceeds
@@ -50,6 +58,10 @@ pub struct Stability {
     pub unstable_delay_s: Option<f64>,
 }
 
+/// The growth of the perturbation at which a probe stops (its run then counts as growing
+/// at least `ln(GROWTH_CAP) / t`).
+pub const GROWTH_CAP: f64 = 1e3;
+
 /// The growth rate of a small perturbation of `sys`'s loop under `controller` with the
 /// actuation delayed by `delay` control periods, 1/s.
 pub fn growth_rate(
@@ -71,6 +83,7 @@ pub fn growth_rate(
     };
     let mut blocks: Vec<(f64, f64)> = Vec::with_capacity(horizon as usize + 2);
     let mut current = (0usize, 0.0f64);
+    let mut stopped = None;
     let mut observe = |t: f64, d: f64| {
         let b = t.floor() as usize;
         if b != current.0 {
@@ -80,13 +93,21 @@ pub fn growth_rate(
             current = (b, 0.0);
         }
         current.1 = current.1.max(d);
-        d < 1e3 * PERTURBATION
+        let within = d < GROWTH_CAP * PERTURBATION;
+        if !within {
+            stopped = Some(t);
+        }
+        within
     };
     match simulate_probe(sys, &opts, &probe, &mut |_| {}, &mut observe) {
         Ok(_) => {}
         // The perturbation ran away before the observer stopped it: unstable.
         Err(SuspensionError::Diverged { time, .. }) => return Ok(1.0 / time.max(1e-3)),
         Err(e) => return Err(e),
+    }
+    if let Some(t) = stopped {
+        // The perturbation grew by the cap's factor within `t`: at least this fast.
+        return Ok(GROWTH_CAP.ln() / t.max(1e-3));
     }
     if current.1 > 0.0 {
         blocks.push((current.0 as f64 + 0.5, current.1.ln()));

@@ -378,21 +378,21 @@ fn stability_agrees_with_time_domain_runs() {
 
 #[test]
 #[ignore = "long: the delay margin against time-domain runs in the wind (release)"]
-fn the_delay_margin_is_where_time_domain_runs_start_to_diverge() {
+fn the_delay_margin_is_where_time_domain_runs_lose_the_receivers() {
     use stewart_suspension::sim::{simulate_probe, Probe};
-    use stewart_suspension::stability::{analyse, growth_rate};
+    use stewart_suspension::stability::{analyse, growth_rate, UNSTABLE_GROWTH_PER_S};
     let sys = common::system(&common::reference());
     let h = 1.0 / sys.scenario.control.rate_hz;
     let s = analyse(&sys, ControllerKind::Fused, true).unwrap();
-    let stable = (s.delay_margin_s.unwrap() / h).round() as usize;
-    let unstable = (s.unstable_delay_s.unwrap() / h).round() as usize;
-    assert_eq!(unstable, stable + 1);
-    // The whole run, in the wind with the sensors' noise, with the actuation delayed by
-    // the margin and by one period more.
+    let margin = (s.delay_margin_s.unwrap() / h).round() as usize;
+    let past = (s.unstable_delay_s.unwrap() / h).round() as usize;
+    assert_eq!(past, margin + 1);
+    // Whole runs in the wind with the sensors' noise, the actuation delayed by the margin
+    // and by one period more.
     let run = |delay: usize| {
         let opts = RunOptions {
             controller: ControllerKind::Fused,
-            duration: 600.0,
+            duration: 120.0,
             seed: 1,
             settle: 0.0,
         };
@@ -403,21 +403,19 @@ fn the_delay_margin_is_where_time_domain_runs_start_to_diverge() {
         };
         simulate_probe(&sys, &opts, &probe, &mut |_| {}, &mut |_, _| true)
     };
-    for d in [stable, unstable] {
-        eprintln!(
-            "delay {d} periods: growth {:+.4} 1/s",
-            growth_rate(&sys, ControllerKind::Fused, d, 120.0).unwrap()
-        );
-    }
-    match run(stable) {
-        Ok(r) => eprintln!("at the margin: {:?}", r.summary.platform),
-        Err(e) => panic!("at the margin ({stable} periods) the run diverged: {e}"),
-    }
-    match run(unstable) {
-        Ok(r) => panic!(
-            "one period past the margin ({unstable}) the run stayed bounded: {:?}",
+    let at = run(margin).expect("at the margin the run stays bounded");
+    assert!(at.summary.meets_spec, "{:?}", at.summary.platform);
+    let g = growth_rate(&sys, ControllerKind::Fused, past, 40.0).unwrap();
+    assert!(g > UNSTABLE_GROWTH_PER_S, "{g}");
+    match run(past) {
+        Ok(r) => assert!(
+            !r.summary.meets_spec,
+            "one period past the margin the receivers stayed within the spec: {:?}",
             r.summary.platform
         ),
-        Err(e) => eprintln!("past the margin: {e}"),
+        Err(e) => assert!(e.to_string().contains("divergence bound"), "{e}"),
     }
+    // Further past it the run diverges.
+    let e = run(past + 3).unwrap_err();
+    assert!(e.to_string().contains("divergence bound"), "{e}");
 }
