@@ -328,7 +328,7 @@ fn bad_input_after_output_leaves_no_file_and_ends_the_stream() {
 }
 
 /// The poses do not depend on the number of threads, and the rows of one block are
-/// warm-started from each other (2 Newton iterations) while the first row of each block
+/// warm-started from each other (fewer Newton iterations) while the first row of each block
 /// starts from the home pose.
 #[test]
 fn results_do_not_depend_on_the_threads() {
@@ -382,24 +382,81 @@ fn results_do_not_depend_on_the_threads() {
     }
 }
 
-/// The numbers written are as precise as the earlier formatter's: the same file gives the
-/// same f64, bit for bit, as the output recorded before the pipeline (tests/data).
+/// The output of a recorded file (tests/data: warm rows, rows with guesses, one
+/// unreachable row) against the output recorded before the extrapolated warm start
+/// (`fk::WarmStart`), which changes the rows it predicts in their last bits:
+///
+/// * the rows solved without a prediction (the first two, those with guess columns) are
+///   the recorded ones bit for bit, so the numbers are written as precisely as before;
+/// * every row fails or succeeds as recorded, and each pose agrees with the recorded one
+///   and with an independent cold `fk::newton` solve of its lengths (from the home pose)
+///   to 1e-10 m in position and 1e-10 rad in rotation; its residual is at most 1e-12 m
+///   and the inverse kinematics of the written pose reproduces the row's lengths to
+///   1e-9 m.
 #[test]
-fn output_reads_back_as_the_recorded_output() {
+fn output_agrees_with_the_recorded_output_and_with_cold_solves() {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
     let input = data.join("batch_reference.csv");
     let recorded = std::fs::read_to_string(data.join("batch_reference_poses.csv")).unwrap();
     let now = stdout_of(stewart().arg("fk").arg("--batch").arg(&input));
+    assert_eq!(now.lines().next(), recorded.lines().next(), "the header");
     let (a, b) = (csv_numbers(&recorded), csv_numbers(&now));
     assert_eq!(a.len(), b.len());
     assert!(a.len() > 100);
-    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+    // The data rows of the input: lengths and whether the row has a guess.
+    let rows: Vec<(Vec<f64>, bool)> = std::fs::read_to_string(&input)
+        .unwrap()
+        .lines()
+        .filter_map(|l| {
+            let v: Result<Vec<f64>, _> = l.split(',').map(|c| c.trim().parse::<f64>()).collect();
+            v.ok().map(|v| (v[..6].to_vec(), v.len() == 12))
+        })
+        .collect();
+    assert_eq!(rows.len(), a.len());
+    let g = stewart_kinematics::builtin_cpr();
+    let opts = stewart_kinematics::fk::NewtonOptions::default();
+    let (mut exact, mut guessed) = (0, 0);
+    for (k, ((x, y), (lengths, has_guess))) in a.iter().zip(&b).zip(&rows).enumerate() {
         assert_eq!(x.len(), y.len(), "row {k}");
-        for (u, v) in x.iter().zip(y) {
-            assert!(same_bits(*u, *v), "row {k}: {u:e} vs {v:e}");
+        assert_eq!(x[12], y[12], "row {k}: the status");
+        if k < 2 || *has_guess {
+            for (u, v) in x.iter().zip(y) {
+                assert!(same_bits(*u, *v), "row {k}: {u:e} vs {v:e}");
+            }
+            exact += 1;
+            guessed += usize::from(*has_guess);
+        }
+        if y[12] == 0.0 {
+            continue;
+        }
+        let l: [f64; 6] = lengths.clone().try_into().unwrap();
+        let pose = |v: &[f64]| {
+            stewart_kinematics::Isometry3::from_parts(
+                stewart_kinematics::Vector3::new(v[0], v[1], v[2]).into(),
+                stewart_kinematics::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    v[6], v[7], v[8], v[9],
+                )),
+            )
+        };
+        let (then, got) = (pose(x), pose(y));
+        let cold = stewart_kinematics::fk::newton(&g, &l, &g.home_pose(), &opts)
+            .unwrap()
+            .pose;
+        for other in [then, cold] {
+            let dt = (got.translation.vector - other.translation.vector).norm();
+            let dr = got.rotation.angle_to(&other.rotation);
+            assert!(dt < 1e-10 && dr < 1e-10, "row {k}: {dt:e} m, {dr:e} rad");
+        }
+        assert!(y[10] <= 1e-12, "row {k}: residual {}", y[10]);
+        let written = stewart_kinematics::pose::from_xyz_rpy_deg(y[..6].try_into().unwrap());
+        for (u, v) in stewart_kinematics::leg_lengths(&g, &written).iter().zip(&l) {
+            assert!((u - v).abs() < 1e-9, "row {k}: {u} vs {v}");
         }
     }
-    assert_eq!(now.lines().next(), recorded.lines().next(), "the header");
+    assert!(
+        guessed >= 5 && exact == guessed + 2,
+        "{exact} rows bit for bit"
+    );
 }
 
 /// `.npy` in and out: the same solves as the CSV path, float64 for float64.

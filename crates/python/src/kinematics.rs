@@ -339,7 +339,6 @@ pub fn fk<'py>(
         }
         Method::Newton => None,
     };
-    let home = g.home_pose();
     let blocks: Vec<Res<Vec<Result<kfk::FkSolution, String>>>> = py.detach(|| {
         (0..n.div_ceil(BLOCK))
             .into_par_iter()
@@ -358,17 +357,11 @@ pub fn fk<'py>(
                     Some(m) => m.solve(l, guess, &opts),
                     None => kfk::newton(g, l, guess, &opts),
                 };
-                let mut last = first_guess;
+                // The binary's batch: the same warm start, bit for bit.
+                let mut warm = kfk::WarmStart::new(g, first_guess);
                 let mut out = Vec::with_capacity(parsed.len());
                 for (l, row_guess) in &parsed {
-                    let guess = row_guess.unwrap_or(last);
-                    let mut r = solve(l, &guess);
-                    if r.is_err() && guess != home {
-                        r = solve(l, &home);
-                    }
-                    if let Ok(s) = &r {
-                        last = s.pose;
-                    }
+                    let r = warm.solve(row_guess.as_ref(), |guess| solve(l, guess));
                     out.push(r.map_err(|e| e.to_string()));
                 }
                 Ok(out)

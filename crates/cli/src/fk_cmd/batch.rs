@@ -8,12 +8,13 @@
 //! once and their buffers are reused, so memory stays bounded whatever the size of the
 //! input.
 //!
-//! Warm start: each block is one warm-started sequence. Its first row starts from its
-//! own guess columns, else from `--guess` (the home pose by default), exactly as the
-//! first row of the file; every later row from its guess columns, else from the solution
-//! of the row before it. A warm start that fails is retried once from the home pose, so
-//! one bad row cannot derail the rows after it. Blocks are cut by data-row count alone,
-//! so the results do not depend on the number of threads.
+//! Warm start: each block is one warm-started sequence ([`fk::WarmStart`]). Its first row
+//! starts from its own guess columns, else from `--guess` (the home pose by default),
+//! exactly as the first row of the file; every later row from its guess columns, else
+//! from the extrapolation of the two solutions before it (when they are close), else
+//! from the solution of the row before it. A warm start that fails is retried once from
+//! the home pose, so one bad row cannot derail the rows after it. Blocks are cut by
+//! data-row count alone, so the results do not depend on the number of threads.
 //!
 //! `solve_ns_per_item` sums the solving loops of all blocks (parsing and formatting
 //! excluded) over the rows; `wall_ns_per_item` is the whole run over the rows.
@@ -383,7 +384,6 @@ struct Worker<'a> {
     format: Format,
     origin: &'a str,
     first_guess: Isometry3<f64>,
-    home: Isometry3<f64>,
     constraint: Option<fk::ConstraintFk>,
     rows: Vec<(usize, Row)>,
     results: Vec<Result<Solved, String>>,
@@ -468,17 +468,11 @@ impl Worker<'_> {
             }
             return;
         }
-        let mut last = self.first_guess;
+        let mut warm = fk::WarmStart::new(self.g, self.first_guess);
         for k in 0..self.rows.len() {
             let row = &self.rows[k].1;
-            let guess = row.guess.map(pose::from_xyz_rpy_deg).unwrap_or(last);
-            let mut r = self.solve_one(&row.lengths, &guess);
-            if r.is_err() && guess != self.home {
-                r = self.solve_one(&row.lengths, &self.home);
-            }
-            if let Ok(s) = &r {
-                last = s.pose;
-            }
+            let own = row.guess.map(pose::from_xyz_rpy_deg);
+            let r = warm.solve(own.as_ref(), |guess| self.solve_one(&row.lengths, guess));
             self.results
                 .push(r.map(Solved::One).map_err(|e| e.to_string()));
         }
@@ -861,7 +855,6 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
                 format,
                 origin: &origin,
                 first_guess,
-                home: g.home_pose(),
                 constraint: constraint.clone(),
                 rows: Vec::with_capacity(chunk),
                 results: Vec::with_capacity(chunk),

@@ -4,6 +4,8 @@
 //!   exact update on SO(3), the fast real-time path.
 //! * [`constraints`]: the seed's formulation, Newton–Raphson on the 49 constraint equations
 //!   φ(q) = 0 of seed eq. (4) over 7 bodies in Euler parameters.
+//! * [`WarmStart`]: the guesses of a warm-started sequence of rows (a batch), each
+//!   extrapolated from the two rows before, with its fallbacks.
 //!
 //! Both find the assembly mode nearest their guess and agree to rounding;
 //! [`crate::assembly`] finds them all.
@@ -12,9 +14,11 @@ mod constraints;
 mod legsolve;
 mod newton;
 mod solve6;
+mod warm;
 
 pub use constraints::{constraints, ConstraintFk};
 pub use newton::{newton, FkError, FkSolution, NewtonOptions};
+pub use warm::{WarmStart, PREDICT_MAX_STEP, PREDICT_MIN_STEP};
 
 /// The tolerance actually applied to a leg-length residual: the requested one, or the
 /// rounding floor of the residual, `8 ε` times the largest length or joint coordinate

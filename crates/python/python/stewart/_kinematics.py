@@ -197,8 +197,10 @@ def fk(
     ``"constraints"`` (the seed's 49 constraint equations). ``guess`` is ``None`` (the
     home pose), one pose (``(7,)`` or ``(4, 4)``) for the first row, or one per row
     (``(N, 7)`` or ``(N, 4, 4)``). The rows go in blocks of 1024: each block's first row
-    starts from ``guess``, each later row from its own guess or else the previous row's
-    solution; a failed warm start is retried once from home. Lengths outside the
+    starts from ``guess``, each later row from its own guess, else from the
+    extrapolation of the two solutions before it when they are close (kept when the
+    result lies near it), else from the previous row's solution; a failed warm start is
+    retried once from home. Lengths outside the
     actuator limits, NaN or ``≤ 0`` are bad input (:class:`~stewart.InputError`).
 
     >>> import numpy as np, stewart
