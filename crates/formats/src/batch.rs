@@ -212,6 +212,53 @@ pub fn parse_row(line: &[u8]) -> Result<Row, RowError> {
             format!("longer than the {MAX_LINE_BYTES}-byte limit of a batch line"),
         ));
     }
+    if let Some(row) = parse_row_fast(line) {
+        return Ok(row);
+    }
+    parse_row_cells(line)
+}
+
+/// The common case of [`parse_row`] in one pass: each number read where it starts and
+/// followed by its comma, without splitting the line into cells first. `None` for
+/// anything else (a bad cell, a value out of range, a wrong count of columns), which
+/// [`parse_row_cells`] then refuses with its message. Where it gives a row, it is the row
+/// [`parse_row_cells`] gives: a cell is blanks, exactly the bytes the float parser
+/// consumed, blanks.
+#[inline]
+fn parse_row_fast(line: &[u8]) -> Option<Row> {
+    let blank = |c: u8| matches!(c, b' ' | b'\t' | b'\r');
+    let mut v = [0.0; 12];
+    let (mut n, mut i) = (0, 0);
+    loop {
+        while i < line.len() && blank(line[i]) {
+            i += 1;
+        }
+        let (x, used): (f64, usize) = fast_float2::parse_partial(&line[i..]).ok()?;
+        i += used;
+        while i < line.len() && blank(line[i]) {
+            i += 1;
+        }
+        if !(x.is_finite() && (n >= 6 || x > 0.0)) {
+            return None;
+        }
+        v[n] = x;
+        n += 1;
+        if i == line.len() {
+            break;
+        }
+        if line[i] != b',' || n == 12 {
+            return None;
+        }
+        i += 1;
+    }
+    (n == 6 || n == 12).then(|| Row {
+        lengths: std::array::from_fn(|i| v[i]),
+        guess: (n == 12).then(|| std::array::from_fn(|i| v[6 + i])),
+    })
+}
+
+/// [`parse_row`] cell by cell, with the message of the first bad cell.
+fn parse_row_cells(line: &[u8]) -> Result<Row, RowError> {
     let mut v = [0.0; 12];
     let mut n = 0;
     for cell in line.split(|&b| b == b',') {
@@ -622,6 +669,89 @@ pub fn write_pose_npy(out: &mut Vec<u8>, pose: Option<&PoseRecord>) {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    /// The one-pass reader gives, where it gives a row, the row of the cell-by-cell one,
+    /// and declines every line that one refuses.
+    #[test]
+    fn the_fast_row_reader_agrees_with_the_cell_reader() {
+        let lines: &[&[u8]] = &[
+            b"0.6,0.61,0.62,0.63,0.64,0.65",
+            b" 0.6 ,\t0.61,0.62 ,0.63,0.64,0.65 ",
+            b"0.6,0.61,0.62,0.63,0.64,0.65\r",
+            b"6e-1,61E-2,.62,0.63,+0.64,0.6500000000000000000000001",
+            b"0.6,0.61,0.62,0.63,0.64,0.65,0,0,0.6,0,-0,1e2",
+            b"0.6,0.61,0.62,0.63,0.64,0.65,",
+            b",0.6,0.61,0.62,0.63,0.64,0.65",
+            b"0.6,0.61,,0.63,0.64,0.65",
+            b"0.6,0.61,0.62,0.63,0.64",
+            b"0.6,0.61,0.62,0.63,0.64,0.65,1",
+            b"0.6,0.61,0.62,0.63,0.64,0.65,0,0,0.6,0,0,0,1",
+            b"0.65m,0.66,0.64,0.67,0.65,0.66",
+            b"0.6 5,0.66,0.64,0.67,0.65,0.66",
+            b"1e,0.66,0.64,0.67,0.65,0.66",
+            b"0x1,0.66,0.64,0.67,0.65,0.66",
+            b"inf,0.66,0.64,0.67,0.65,0.66",
+            b"0.6,0.61,0.62,0.63,0.64,nan",
+            b"0.6,0.61,0.62,0.63,0.64,0.65,0,0,infinity,0,0,0",
+            b"-0.6,0.61,0.62,0.63,0.64,0.65",
+            b"0,0.61,0.62,0.63,0.64,0.65",
+            b"0.6;0.61;0.62;0.63;0.64;0.65",
+            b"",
+            b" ",
+            b"1e400,0.61,0.62,0.63,0.64,0.65",
+            b"1e-400,0.61,0.62,0.63,0.64,0.65",
+        ];
+        for line in lines {
+            let slow = super::parse_row_cells(line);
+            match super::parse_row_fast(line) {
+                Some(fast) => {
+                    let slow = slow.unwrap();
+                    let bits = |r: &super::Row| {
+                        let g = r.guess.unwrap_or([f64::NAN; 6]);
+                        r.lengths
+                            .iter()
+                            .chain(&g)
+                            .map(|x| x.to_bits())
+                            .collect::<Vec<_>>()
+                    };
+                    assert_eq!(
+                        bits(&fast),
+                        bits(&slow),
+                        "{}",
+                        String::from_utf8_lossy(line)
+                    );
+                }
+                None => assert!(
+                    slow.is_err(),
+                    "declined a good row: {}",
+                    String::from_utf8_lossy(line)
+                ),
+            }
+        }
+        // And on many shortest round-trip rows.
+        let mut x = 0.5f64;
+        for _ in 0..2000 {
+            let row: Vec<f64> = (0..12)
+                .map(|k| {
+                    x = (x * 3.7 + 0.123).fract();
+                    if k < 6 {
+                        x + 1e-3
+                    } else {
+                        x - 0.5
+                    }
+                })
+                .collect();
+            for cols in [6, 12] {
+                let text: Vec<String> = row[..cols].iter().map(|v| v.to_string()).collect();
+                let line = text.join(",");
+                let fast = super::parse_row_fast(line.as_bytes()).expect("a good row");
+                let slow = super::parse_row_cells(line.as_bytes()).unwrap();
+                assert_eq!(fast.lengths, slow.lengths);
+                assert_eq!(fast.guess, slow.guess);
+                assert_eq!(fast.lengths[..], row[..6]);
+            }
+        }
+    }
 
     #[test]
     fn header_rule_and_refused_first_lines() {
