@@ -32,9 +32,10 @@ pub const PREDICT_MIN_STEP: f64 = 1e-9;
 /// converges with it. On smooth sequences the prediction's error is of the second order
 /// in the step and a row typically converges in one Newton iteration instead of two.
 ///
-/// Distances between poses are `|t − t'| + L · 2 |q − q'|` (`q` and `q'` unit
+/// Distances between poses are `√(|t − t'|² + (L · 2 |q − q'|)²)` (`q` and `q'` unit
 /// quaternions of the same hemisphere; `2 |q − q'|` is within 1 % of the angle between
-/// the rotations below 0.5 rad), `L` the characteristic length of ring 2.
+/// the rotations below 0.5 rad), `L` the characteristic length of ring 2; they are
+/// compared squared, without a square root.
 #[derive(Clone, Debug)]
 pub struct WarmStart {
     home: Isometry3<f64>,
@@ -47,11 +48,12 @@ pub struct WarmStart {
     before: Option<Isometry3<f64>>,
 }
 
-/// `2 |q − ±q'|`, the sign making the quaternions of the same hemisphere.
-fn rotation_distance(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
+/// `(2 |q − ±q'|)²`, the sign making the quaternions of the same hemisphere.
+#[inline(always)]
+fn rotation_distance2(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
     let (a, b) = (a.coords, b.coords);
     let d = if a.dot(&b) >= 0.0 { a - b } else { a + b };
-    2.0 * d.norm()
+    4.0 * d.norm_squared()
 }
 
 impl WarmStart {
@@ -69,31 +71,43 @@ impl WarmStart {
 
     /// The distance between two poses (see [`WarmStart`]), m.
     pub fn distance(&self, a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
-        (a.translation.vector - b.translation.vector).norm()
-            + self.length * rotation_distance(&a.rotation, &b.rotation)
+        self.distance2(a, b).sqrt()
     }
 
-    /// The extrapolated guess of the next row and the step it extrapolates, when the two
-    /// rows before were solved and their step is within the bound.
+    /// The square of [`WarmStart::distance`], m².
+    #[inline(always)]
+    fn distance2(&self, a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
+        (a.translation.vector - b.translation.vector).norm_squared()
+            + self.length * self.length * rotation_distance2(&a.rotation, &b.rotation)
+    }
+
+    /// The extrapolated guess of the next row and the square of the step it
+    /// extrapolates, when the two rows before were solved and their step is within the
+    /// bounds.
     pub fn prediction(&self) -> Option<(Isometry3<f64>, f64)> {
         let before = self.before.as_ref().filter(|_| self.last_solved)?;
         self.prediction_of(before, &self.last)
     }
 
     /// The extrapolation of the solutions `before`, `last` of two consecutive rows and
-    /// their step, when the step is within the bounds.
+    /// the square of their step, when the step is within the bounds.
+    #[inline]
     pub fn prediction_of(
         &self,
         before: &Isometry3<f64>,
         last: &Isometry3<f64>,
     ) -> Option<(Isometry3<f64>, f64)> {
-        let step = self.distance(last, before);
-        if !(step > PREDICT_MIN_STEP * self.length && step <= PREDICT_MAX_STEP * self.length) {
+        let step2 = self.distance2(last, before);
+        let (lo, hi) = (
+            PREDICT_MIN_STEP * self.length,
+            PREDICT_MAX_STEP * self.length,
+        );
+        if !(step2 > lo * lo && step2 <= hi * hi) {
             return None;
         }
         let t = last.translation.vector * 2.0 - before.translation.vector;
         let q = last.rotation * before.rotation.inverse() * last.rotation;
-        Some((Isometry3::from_parts(Translation3::from(t), q), step))
+        Some((Isometry3::from_parts(Translation3::from(t), q), step2))
     }
 
     /// Solves the next row with `solve` (a solve from a guess) and records its solution;
@@ -108,9 +122,10 @@ impl WarmStart {
         let guess = match own_guess {
             Some(g) => *g,
             None => {
-                if let Some((p, step)) = self.prediction() {
+                if let Some((p, step2)) = self.prediction() {
                     if let Ok(s) = solve(&p) {
-                        if self.distance(&s.pose, &p) <= 0.5 * step {
+                        // Within half the step: a quarter of its square.
+                        if self.distance2(&s.pose, &p) <= 0.25 * step2 {
                             r = Some(Ok(s));
                         }
                     }
