@@ -179,7 +179,7 @@ impl Track {
             .map(|(i, c)| Cable {
                 unstretched: self.winch(i, time - 0.5 * h).0,
                 warm: None,
-                ..c.clone()
+                ..*c
             })
             .collect()
     }
