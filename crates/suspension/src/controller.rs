@@ -288,7 +288,7 @@ impl Controller {
     /// of `noise`; `step` is the control period and `slots` the periods of encoder
     /// readings kept for the tracker's fixes.
     pub fn with_fusion(mut self, fusion: Fusion, noise: FixNoise, step: f64, slots: usize) -> Self {
-        let lever = (self.mount * self.relative_target(&self.target_car()))
+        let lever = (self.mount * self.relative_target(&self.target_car(), 0.0))
             .translation
             .vector
             .norm();
@@ -352,7 +352,7 @@ impl Controller {
             }
             f.waiting.swap_remove(i);
             let est = f.fusion.predict(s.time);
-            let guess = self.ring1(&est.pose).inverse() * self.target_at(s.time);
+            let guess = self.relative_target(&est.pose, s.time);
             if let Some(rel) = forward_kinematics(&self.geometry, &enc, &guess) {
                 let car = s.pose * (self.mount * rel).inverse();
                 let [sp, sr] = f.noise.tracker;
@@ -374,7 +374,7 @@ impl Controller {
     /// forces of [`PlatformLoad::leg_forces`] and `design` the car pose at which the static
     /// forces `F⁰` were found.
     pub fn with_load_feedforward(mut self, load: PlatformLoad, design: &Isometry3<f64>) -> Self {
-        let rel = self.relative_target(design);
+        let rel = self.relative_target(design, 0.0);
         if let Some(b) = load.leg_forces(&self.geometry, &self.ring1(design), &rel) {
             let offset = std::array::from_fn(|i| self.feedforward[i] - b[i]);
             self.load = Some((load, offset));
@@ -386,8 +386,9 @@ impl Controller {
         car * self.mount
     }
 
-    fn relative_target(&self, car: &Isometry3<f64>) -> Isometry3<f64> {
-        self.ring1(car).inverse() * self.target
+    /// Ring 2's target at time `t` in the frame of ring 1 on the car at `car`.
+    fn relative_target(&self, car: &Isometry3<f64>, t: f64) -> Isometry3<f64> {
+        self.ring1(car).inverse() * self.target_at(t)
     }
 
     /// Takes a newly delivered measurement.
@@ -454,9 +455,13 @@ impl Controller {
         let Some(est) = self.estimate(t) else {
             return Actuation::Locked(self.nominal);
         };
-        let target = self.target_at(t);
-        let next = self.target_at(t + RATE_STEP);
-        let (mut lref, rref) = reference(&self.geometry, &self.mount, &target, &next, &est);
+        let (mut lref, rref) = reference(
+            &self.geometry,
+            &self.mount,
+            &self.target_at(t),
+            &self.target_at(t + RATE_STEP),
+            &est,
+        );
         if let Some(lim) = self.geometry.limits() {
             for l in &mut lref {
                 *l = l.clamp(lim.min, lim.max);
@@ -469,7 +474,7 @@ impl Controller {
         self.previous_encoder = Some(*encoders);
         let feedforward = match &self.load {
             Some((load, offset)) => {
-                let rel = self.ring1(&est.pose).inverse() * target;
+                let rel = self.relative_target(&est.pose, t);
                 match load.leg_forces(&self.geometry, &self.ring1(&est.pose), &rel) {
                     Some(f) => std::array::from_fn(|i| f[i] + offset[i]),
                     None => self.feedforward,

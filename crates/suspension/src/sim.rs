@@ -192,17 +192,17 @@ impl WinchLog {
     /// the midpoint, held), adding the jump of the cables' energy at the car's snapshot
     /// `car` to the winches' work; the catenaries' warm starts follow the planned pose.
     fn drive(&mut self, track: &Track, mech: &mut Model, car: &Snapshot, t: f64, h: f64) {
-        let refresh = t >= self.next_warm;
-        if refresh {
+        // At each waypoint the catenaries' warm starts move to the planned pose.
+        let planned = (t >= self.next_warm).then(|| {
             self.next_warm = t + track.waypoint_interval();
-        }
-        let planned = crate::body::BodyState::at_rest(&track.path.car(t)).snapshot();
+            crate::body::BodyState::at_rest(&track.path.car(t)).snapshot()
+        });
         for (i, c) in mech.cables.iter_mut().enumerate() {
             let (l, rate) = track.winch(i, t + 0.5 * h);
             let before = c.energy(car);
             c.unstretched = l;
-            if refresh && c.weight > 0.0 {
-                c.warm = c.warm_start_at(&planned).or(c.warm);
+            if let (Some(p), true) = (&planned, c.weight > 0.0) {
+                c.warm = c.warm_start_at(p).or(c.warm);
             }
             if let (Some(a), Some(b)) = (before, c.energy(car)) {
                 self.work += b - a;
