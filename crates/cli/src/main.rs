@@ -61,6 +61,17 @@ fn restore_sigpipe() {
     }
 }
 
+/// Ignores SIGXFSZ, so that a write past the file-size limit (`ulimit -f`) fails with
+/// `EFBIG` and is reported as an output error (exit code 74, the temporary file removed)
+/// instead of ending the process with a core dump and a partial file.
+fn ignore_sigxfsz() {
+    #[cfg(unix)]
+    // SAFETY: as in `restore_sigpipe`.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
+}
+
 /// A panic is a defect of the program, never the user's fault; should one happen, it is
 /// reported as one `error:` line (exit code 101, as Rust gives a panic) instead of a
 /// backtrace.
@@ -85,6 +96,7 @@ fn report_panics_in_one_line() {
 
 fn main() -> ExitCode {
     restore_sigpipe();
+    ignore_sigxfsz();
     report_panics_in_one_line();
     output::install_signal_cleanup();
     let cli = match Cli::try_parse() {

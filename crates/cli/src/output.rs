@@ -389,3 +389,66 @@ pub fn json_string<T: serde::Serialize>(value: &T) -> CliResult<String> {
 pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> CliResult<()> {
     write_atomic(path, json_string(value)?.as_bytes())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `len` bytes that differ from one position to the next, so that a lost, doubled or
+    /// misplaced piece shows.
+    fn pattern(len: usize) -> Vec<u8> {
+        (0..len).map(|i| (i * 7 + i / 251) as u8).collect()
+    }
+
+    fn names_in(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn a_file_written_in_pieces_of_every_size_is_whole_and_only_at_commit() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.bin");
+        let data = pattern((7 << 20) + 123);
+        let mut f = AtomicFile::create(&path).unwrap();
+        // Pieces of every size, from one byte to more than the buffer and the writeback
+        // step.
+        let sizes = [1, 7, 4096, 65_537, (1 << 20) + 3, 333];
+        let (mut at, mut k) = (0, 0);
+        while at < data.len() {
+            let n = sizes[k % sizes.len()].min(data.len() - at);
+            f.writer().write_all(&data[at..at + n]).unwrap();
+            at += n;
+            k += 1;
+        }
+        assert!(!path.exists(), "not in place before the commit");
+        f.commit().unwrap();
+        assert!(fs::read(&path).unwrap() == data, "the bytes, in order");
+        assert_eq!(names_in(dir.path()), ["out.bin"]);
+    }
+
+    #[test]
+    fn small_files_and_an_empty_file_are_written_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        for len in [0, 1, 65_535, 65_536, 65_537] {
+            let path = dir.path().join(format!("f{len}"));
+            let data = pattern(len);
+            write_atomic(&path, &data).unwrap();
+            assert!(fs::read(&path).unwrap() == data, "{len} bytes");
+        }
+    }
+
+    #[test]
+    fn a_file_dropped_after_megabytes_were_written_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.bin");
+        let mut f = AtomicFile::create(&path).unwrap();
+        f.writer().write_all(&pattern((9 << 20) + 5)).unwrap();
+        drop(f);
+        assert!(names_in(dir.path()).is_empty());
+    }
+}

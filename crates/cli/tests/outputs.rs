@@ -87,6 +87,48 @@ fn a_failed_write_to_a_file_is_exit_74_and_leaves_nothing() {
     assert!(!target.exists());
 }
 
+/// A batch whose output passes the file-size limit (`ulimit -f`) while it is being written,
+/// megabytes into the file: exit 74, one `error:` line naming the file, and neither the file
+/// nor its temporary sibling left (SIGXFSZ would otherwise end the process and leave both).
+#[test]
+fn a_write_past_the_file_size_limit_is_exit_74_and_leaves_nothing() {
+    use std::os::unix::process::CommandExt;
+    let dir = tempfile::tempdir().unwrap();
+    // 30,000 rows: 6.9 MB of CSV, against a limit of 3 MiB.
+    let rows = "0.65,0.66,0.64,0.67,0.65,0.66\n".repeat(30_000);
+    fs::write(dir.path().join("rows.csv"), rows).unwrap();
+    let mut cmd = Process::new(assert_cmd::cargo::cargo_bin("stewart"));
+    cmd.current_dir(dir.path())
+        .args(["fk", "--batch", "rows.csv", "--out", "o.csv"]);
+    // SAFETY: setrlimit is async-signal-safe and touches only the child's own limits.
+    unsafe {
+        cmd.pre_exec(|| {
+            let limit = libc::rlimit {
+                rlim_cur: 3 << 20,
+                rlim_max: 3 << 20,
+            };
+            if libc::setrlimit(libc::RLIMIT_FSIZE, &limit) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let out = cmd.output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(EXIT_OUTPUT), "{err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "one line: {err}");
+    assert!(lines[0].starts_with("error: cannot write o.csv: "), "{err}");
+    assert!(lines[0].to_lowercase().contains("too large"), "{err}");
+    let mut left: Vec<_> = fs::read_dir(dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["rows.csv"]);
+}
+
 #[test]
 fn out_refuses_symlinks_fifos_and_devices_and_leaves_them_untouched() {
     let dir = tempfile::tempdir().unwrap();

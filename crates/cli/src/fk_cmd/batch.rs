@@ -886,8 +886,15 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
         threads: workers,
     };
     let json_poses = kind == OutKind::Json;
-    report.wall_ns_per_item = per(started.elapsed().as_nanos() as f64);
-    sink.finish(&report, json_poses)?;
+    // The whole run: a file's is timed after its sync and rename; standard output's just
+    // before its last bytes, which carry the figure in JSON.
+    if matches!(sink, Sink::Stdout(..)) {
+        report.wall_ns_per_item = per(started.elapsed().as_nanos() as f64);
+        sink.finish(&report, json_poses)?;
+    } else {
+        sink.finish(&report, json_poses)?;
+        report.wall_ns_per_item = per(started.elapsed().as_nanos() as f64);
+    }
     if args.json && args.out.is_some() {
         crate::output::print(&json_string(&report)?)?;
     }
