@@ -163,6 +163,9 @@ pub fn build(scn: &Scenario) -> Result<System, SuspensionError> {
     }
     let modes = modes(&model, &design.car, &design.platform, &Vector3::zeros())?;
     let target = model.ring2_pose(&design.platform);
+    if let Some(spec) = &scn.tracking {
+        crate::tracking::check_center(spec, &target)?;
+    }
     let chains = match scn.cable_dynamics.model {
         CableModel::QuasiStatic => None,
         CableModel::Chain => Some(build_chains(scn, &model, &design, &nominal_lengths)?),

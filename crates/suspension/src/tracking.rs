@@ -107,6 +107,21 @@ impl SkyPath {
     }
 }
 
+/// Refuses a sphere's centre within 1 m of the receivers' design position `target` (the
+/// focal surface is the sphere about the centre through that position).
+pub(crate) fn check_center(
+    spec: &TrackingSpec,
+    target: &Isometry3<f64>,
+) -> Result<(), SuspensionError> {
+    if (target.translation.vector - Vector3::from(spec.sphere_center)).norm() < 1.0 {
+        return Err(SuspensionError::Layout {
+            field: "tracking.sphere_center".into(),
+            why: "must be at least 1 m from the receivers' design position (the focal surface is the sphere about it through that point)".into(),
+        });
+    }
+    Ok(())
+}
+
 impl Track {
     /// The track of `spec` for a run of `duration` seconds of `sys` (cables cut at every
     /// waypoint); fails naming the time at which the cables cannot hold the car.
@@ -114,12 +129,7 @@ impl Track {
         let phi = spec.latitude_deg.to_radians();
         let center = Vector3::from(spec.sphere_center);
         let target0 = sys.target;
-        if (target0.translation.vector - center).norm() < 1.0 {
-            return Err(SuspensionError::Layout {
-                field: "tracking.sphere_center".into(),
-                why: "must be at least 1 m from the receivers' design position (the focal surface is the sphere about it through that point)".into(),
-            });
-        }
+        check_center(spec, &target0)?;
         let path = SkyPath {
             center,
             axis: Unit::new_normalize(Vector3::new(0.0, phi.cos(), phi.sin())),

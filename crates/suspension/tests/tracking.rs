@@ -211,3 +211,22 @@ fn fused_meets_the_spec_while_tracking_over_seeds_and_published_latencies() {
         assert!(s.energy_drift_relative.unwrap() < 1e-3);
     }
 }
+
+/// A sphere's centre at the receivers' design position leaves no focal surface: the
+/// scenario is refused when the system is built, naming the field, before any run.
+#[test]
+fn a_sphere_centre_at_the_receivers_is_refused_when_the_system_is_built() {
+    let mut scn = tracking();
+    let target = common::system(&scn).target.translation.vector;
+    let spec = scn.tracking.as_mut().unwrap();
+    spec.sphere_center = [target.x, target.y, target.z + 0.5];
+    let e = stewart_suspension::build::build(&scn)
+        .err()
+        .expect("refused");
+    let text = e.to_string();
+    assert!(text.contains("tracking.sphere_center"), "{text}");
+    assert!(text.contains("at least 1 m"), "{text}");
+    // 1.5 m away is a sphere (a small one): accepted.
+    scn.tracking.as_mut().unwrap().sphere_center = [target.x, target.y, target.z + 1.5];
+    assert!(stewart_suspension::build::build(&scn).is_ok());
+}
