@@ -220,9 +220,9 @@ fn a_sphere_centre_at_the_receivers_is_refused_when_the_system_is_built() {
     let target = common::system(&scn).target.translation.vector;
     let spec = scn.tracking.as_mut().unwrap();
     spec.sphere_center = [target.x, target.y, target.z + 0.5];
-    let e = stewart_suspension::build::build(&scn)
-        .err()
-        .expect("refused");
+    let Err(e) = stewart_suspension::build::build(&scn) else {
+        panic!("a centre at the receivers must be refused")
+    };
     let text = e.to_string();
     assert!(text.contains("tracking.sphere_center"), "{text}");
     assert!(text.contains("at least 1 m"), "{text}");
