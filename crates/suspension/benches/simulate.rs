@@ -11,6 +11,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
 use std::hint::black_box;
 use stewart_suspension::body::BodyState;
+use stewart_suspension::build::System;
 use stewart_suspension::config::{CableModel, ControllerKind};
 use stewart_suspension::dynamics::{Actuation, Drive};
 use stewart_suspension::integrator::step;
@@ -52,20 +53,38 @@ fn steps(c: &mut Criterion) {
     }
 }
 
-fn run(c: &mut Criterion) {
-    let sys = common::system(&common::reference());
+/// Times a whole run of `sys` (`duration` s of `controller`, seed 1) in the `simulate`
+/// group, ten samples.
+fn bench_run(
+    c: &mut Criterion,
+    name: &str,
+    sys: &System,
+    controller: ControllerKind,
+    duration: f64,
+) {
     let opts = RunOptions {
-        controller: ControllerKind::PdPredict,
-        duration: 10.0,
+        controller,
+        duration,
         seed: 1,
         settle: 0.0,
     };
     let mut g = c.benchmark_group("simulate");
     g.sample_size(10);
-    g.bench_function("fast-feed 10 s pd-predict", |b| {
-        b.iter(|| simulate(&sys, &opts, &mut |_| {}).unwrap())
+    g.bench_function(name, |b| {
+        b.iter(|| simulate(sys, &opts, &mut |_| {}).unwrap())
     });
     g.finish();
+}
+
+fn run(c: &mut Criterion) {
+    let sys = common::system(&common::reference());
+    bench_run(
+        c,
+        "fast-feed 10 s pd-predict",
+        &sys,
+        ControllerKind::PdPredict,
+        10.0,
+    );
 }
 
 fn chains(c: &mut Criterion) {
@@ -83,18 +102,13 @@ fn chains(c: &mut Criterion) {
             criterion::BatchSize::SmallInput,
         )
     });
-    let opts = RunOptions {
-        controller: ControllerKind::Fused,
-        duration: 2.0,
-        seed: 1,
-        settle: 0.0,
-    };
-    let mut g = c.benchmark_group("simulate");
-    g.sample_size(10);
-    g.bench_function("fast-feed on chains 2 s fused", |b| {
-        b.iter(|| simulate(&sys, &opts, &mut |_| {}).unwrap())
-    });
-    g.finish();
+    bench_run(
+        c,
+        "fast-feed on chains 2 s fused",
+        &sys,
+        ControllerKind::Fused,
+        2.0,
+    );
 }
 
 criterion_group!(benches, steps, run, chains);
