@@ -415,8 +415,8 @@ mod tests {
         let path = dir.path().join("out.bin");
         let data = pattern((7 << 20) + 123);
         let mut f = AtomicFile::create(&path).unwrap();
-        // Pieces of every size, from one byte to more than the buffer and the writeback
-        // step.
+        // Pieces of every size, from one byte to more than the 64 KiB buffer; 7 MiB in
+        // all, past the 4 MiB writeback step.
         let sizes = [1, 7, 4096, 65_537, (1 << 20) + 3, 333];
         let (mut at, mut k) = (0, 0);
         while at < data.len() {
