@@ -66,7 +66,9 @@ fn restore_sigpipe() {
 /// instead of ending the process with a core dump and a partial file.
 fn ignore_sigxfsz() {
     #[cfg(unix)]
-    // SAFETY: as in `restore_sigpipe`.
+    // SAFETY: setting a signal's disposition to SIG_IGN at start-up, before any thread
+    // exists, has no preconditions. (An ignored signal stays ignored across exec; the
+    // program starts no other programs.)
     unsafe {
         libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }

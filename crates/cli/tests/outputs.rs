@@ -100,7 +100,8 @@ fn a_write_past_the_file_size_limit_is_exit_74_and_leaves_nothing() {
     let mut cmd = Process::new(assert_cmd::cargo::cargo_bin("stewart"));
     cmd.current_dir(dir.path())
         .args(["fk", "--batch", "rows.csv", "--out", "o.csv"]);
-    // SAFETY: setrlimit is async-signal-safe and touches only the child's own limits.
+    // SAFETY: between fork and exec only a bare system call runs (setrlimit, on the
+    // child's own limits; no allocation, no lock), and `last_os_error` allocates nothing.
     unsafe {
         cmd.pre_exec(|| {
             let limit = libc::rlimit {
