@@ -84,6 +84,36 @@ fn bench(c: &mut Criterion) {
             )
         })
     });
+    // A block of a batch: 1,024 rows along a smooth path, solved as one warm-started
+    // sequence row by row (`fk::newton`) and as `fk::solve_block` does (four sequences,
+    // four rows at a time through `fk::newton4`); time per block.
+    let path: Vec<fk::BatchRow> = (0..1024)
+        .map(|k| fk::BatchRow {
+            lengths: leg_lengths(&g, &sample::smooth_path(&g, k as f64 * 1e-3)),
+            guess: None,
+        })
+        .collect();
+    let mut out = Vec::with_capacity(path.len());
+    let mut group = c.benchmark_group("fk_block");
+    group.throughput(criterion::Throughput::Elements(path.len() as u64));
+    group.bench_function("warm_sequence_1024", |b| {
+        b.iter(|| {
+            let mut w = fk::WarmStart::new(&g, home);
+            out.clear();
+            for r in black_box(&path) {
+                out.push(w.solve(None, |p| fk::newton(&g, &r.lengths, p, &opts)));
+            }
+            black_box(&out);
+        })
+    });
+    group.bench_function("solve_block_1024", |b| {
+        b.iter(|| {
+            let newton = fk::BlockSolver::Newton(opts);
+            fk::solve_block(&g, &home, black_box(&path), newton, &mut out);
+            black_box(&out);
+        })
+    });
+    group.finish();
     c.bench_function("fk_newton_cold", |b| {
         b.iter(|| {
             k = (k + 1) & (SET - 1);

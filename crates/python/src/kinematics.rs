@@ -346,25 +346,30 @@ pub fn fk<'py>(
                 let range = b * BLOCK..((b + 1) * BLOCK).min(n);
                 let mut parsed = Vec::with_capacity(range.len());
                 for k in range.clone() {
-                    let l = rows.get(k, g)?;
+                    let lengths = rows.get(k, g)?;
                     let guess = match &per_row {
                         Some(gs) => Some(gs.get(k)?),
                         None => None,
                     };
-                    parsed.push((l, guess));
+                    parsed.push(kfk::BatchRow { lengths, guess });
                 }
-                let solve = |l: &[f64; 6], guess: &Isometry3<f64>| match &model {
-                    Some(m) => m.solve(l, guess, &opts),
-                    None => kfk::newton(g, l, guess, &opts),
-                };
-                // The binary's batch: the same warm start, bit for bit.
-                let mut warm = kfk::WarmStart::new(g, first_guess);
+                // The binary's batch: the same blocks, bit for bit.
                 let mut out = Vec::with_capacity(parsed.len());
-                for (l, row_guess) in &parsed {
-                    let r = warm.solve(row_guess.as_ref(), |guess| solve(l, guess));
-                    out.push(r.map_err(|e| e.to_string()));
+                match &model {
+                    Some(m) => {
+                        let solve = |l: &[f64; 6], guess: &Isometry3<f64>| m.solve(l, guess, &opts);
+                        let each = kfk::BlockSolver::Each(&solve);
+                        kfk::solve_block(g, &first_guess, &parsed, each, &mut out);
+                    }
+                    None => {
+                        let newton = kfk::BlockSolver::Newton(opts);
+                        kfk::solve_block(g, &first_guess, &parsed, newton, &mut out);
+                    }
                 }
-                Ok(out)
+                Ok(out
+                    .into_iter()
+                    .map(|r| r.map_err(|e| e.to_string()))
+                    .collect())
             })
             .collect()
     });

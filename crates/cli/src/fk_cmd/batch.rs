@@ -386,6 +386,9 @@ struct Worker<'a> {
     first_guess: Isometry3<f64>,
     constraint: Option<fk::ConstraintFk>,
     rows: Vec<(usize, Row)>,
+    /// The rows as [`fk::solve_block`] takes them, and its results.
+    batch: Vec<fk::BatchRow>,
+    solutions: Vec<Result<fk::FkSolution, fk::FkError>>,
     results: Vec<Result<Solved, String>>,
 }
 
@@ -431,19 +434,8 @@ impl Worker<'_> {
         None
     }
 
-    fn solve_one(
-        &self,
-        l: &[f64; 6],
-        guess: &Isometry3<f64>,
-    ) -> Result<fk::FkSolution, fk::FkError> {
-        let opts = fk::NewtonOptions::default();
-        match &self.constraint {
-            Some(model) => model.solve(l, guess, &opts),
-            None => fk::newton(self.g, l, guess, &opts),
-        }
-    }
-
-    /// Solves `self.rows` into `self.results`: one warm-started sequence.
+    /// Solves `self.rows` into `self.results`: [`fk::solve_block`] (four warm-started
+    /// sequences), or every assembly mode of each row.
     fn solve(&mut self) {
         self.results.clear();
         if self.method == Method::All {
@@ -468,14 +460,41 @@ impl Worker<'_> {
             }
             return;
         }
-        let mut warm = fk::WarmStart::new(self.g, self.first_guess);
-        for k in 0..self.rows.len() {
-            let row = &self.rows[k].1;
-            let own = row.guess.map(pose::from_xyz_rpy_deg);
-            let r = warm.solve(own.as_ref(), |guess| self.solve_one(&row.lengths, guess));
-            self.results
-                .push(r.map(Solved::One).map_err(|e| e.to_string()));
+        self.batch.clear();
+        self.batch
+            .extend(self.rows.iter().map(|(_, row)| fk::BatchRow {
+                lengths: row.lengths,
+                guess: row.guess.map(pose::from_xyz_rpy_deg),
+            }));
+        let opts = fk::NewtonOptions::default();
+        match &self.constraint {
+            Some(model) => {
+                let solve = |l: &[f64; 6], guess: &Isometry3<f64>| model.solve(l, guess, &opts);
+                let each = fk::BlockSolver::Each(&solve);
+                fk::solve_block(
+                    self.g,
+                    &self.first_guess,
+                    &self.batch,
+                    each,
+                    &mut self.solutions,
+                );
+            }
+            None => {
+                let newton = fk::BlockSolver::Newton(opts);
+                fk::solve_block(
+                    self.g,
+                    &self.first_guess,
+                    &self.batch,
+                    newton,
+                    &mut self.solutions,
+                );
+            }
         }
+        self.results.extend(
+            self.solutions
+                .drain(..)
+                .map(|r| r.map(Solved::One).map_err(|e| e.to_string())),
+        );
     }
 
     /// Formats the results into the block's output.
@@ -857,6 +876,8 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
                 first_guess,
                 constraint: constraint.clone(),
                 rows: Vec::with_capacity(chunk),
+                batch: Vec::with_capacity(chunk),
+                solutions: Vec::with_capacity(chunk),
                 results: Vec::with_capacity(chunk),
             };
             s.spawn(move || {

@@ -6,19 +6,25 @@
 //!   φ(q) = 0 of seed eq. (4) over 7 bodies in Euler parameters.
 //! * [`WarmStart`]: the guesses of a warm-started sequence of rows (a batch), each
 //!   extrapolated from the two rows before, with its fallbacks.
+//! * [`newton4`]: four rows at once through [`newton`]'s iteration, and [`solve_block`]:
+//!   a block of a batch as four warm-started sequences advancing together.
 //!
 //! Both find the assembly mode nearest their guess and agree to rounding;
 //! [`crate::assembly`] finds them all.
 
+mod block;
 mod constraints;
+mod lanes;
 mod legsolve;
 mod newton;
 mod solve6;
 mod warm;
 
+pub use block::{sequences, solve_block, BatchRow, BlockSolver};
 pub use constraints::{constraints, ConstraintFk};
+pub use lanes::{newton4, LANES};
 pub use newton::{newton, FkError, FkSolution, NewtonOptions};
-pub use warm::{WarmStart, PREDICT_MAX_STEP, PREDICT_MIN_STEP};
+pub use warm::{Attempt, WarmStart, PREDICT_MAX_STEP, PREDICT_MIN_STEP};
 
 /// The tolerance actually applied to a leg-length residual: the requested one, or the
 /// rounding floor of the residual, `8 ε` times the largest length or joint coordinate

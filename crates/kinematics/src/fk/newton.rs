@@ -176,20 +176,25 @@ impl LegEquations {
 fn exp_rotation(theta: &Vector3<f64>) -> UnitQuaternion<f64> {
     let t2 = theta.norm_squared();
     if t2 < 1e-4 {
-        // cos(θ/2) and sin(θ/2)/θ as polynomials in θ².
-        // Products with constant reciprocals: no division on the hot path.
-        let c = 1.0
-            - t2 * (1.0 / 8.0)
-                * (1.0
-                    - t2 * (1.0 / 48.0) * (1.0 - t2 * (1.0 / 120.0) * (1.0 - t2 * (1.0 / 224.0))));
-        let s = 0.5
-            * (1.0 - t2 * (1.0 / 24.0) * (1.0 - t2 * (1.0 / 80.0) * (1.0 - t2 * (1.0 / 168.0))));
+        let (c, s) = exp_series(t2);
         let v = theta * s;
         // |(c, v)| = 1 to rounding; the constructor renormalizes nothing.
         UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(c, v.x, v.y, v.z))
     } else {
         UnitQuaternion::from_scaled_axis(*theta)
     }
+}
+
+/// `cos(θ/2)` and `sin(θ/2)/θ` as polynomials in `θ² = t2`, for `t2 < 1e-4`: products with
+/// constant reciprocals, no division on the hot path.
+#[inline(always)]
+pub(super) fn exp_series(t2: f64) -> (f64, f64) {
+    let c = 1.0
+        - t2 * (1.0 / 8.0)
+            * (1.0 - t2 * (1.0 / 48.0) * (1.0 - t2 * (1.0 / 120.0) * (1.0 - t2 * (1.0 / 224.0))));
+    let s =
+        0.5 * (1.0 - t2 * (1.0 / 24.0) * (1.0 - t2 * (1.0 / 80.0) * (1.0 - t2 * (1.0 / 168.0))));
+    (c, s)
 }
 
 /// Forward kinematics by Newton–Raphson from `guess`.

@@ -118,29 +118,55 @@ impl WarmStart {
         own_guess: Option<&Isometry3<f64>>,
         mut solve: impl FnMut(&Isometry3<f64>) -> Result<FkSolution, E>,
     ) -> Result<FkSolution, E> {
-        let mut r = None;
-        let guess = match own_guess {
-            Some(g) => *g,
-            None => {
-                if let Some((p, step2)) = self.prediction() {
-                    if let Ok(s) = solve(&p) {
-                        // Within half the step: a quarter of its square.
-                        if self.distance2(&s.pose, &p) <= 0.25 * step2 {
-                            r = Some(Ok(s));
-                        }
-                    }
-                }
-                self.last
-            }
+        let attempt = self.attempt(own_guess);
+        let first = solve(&attempt.guess);
+        self.record(&attempt, first, solve)
+    }
+
+    /// The first attempt at the next row: its own guess, else the prediction, else the
+    /// last solution (steps 1–3 of [`WarmStart`]). With [`WarmStart::record`] this is
+    /// [`WarmStart::solve`] in two halves, so that the first attempts of several sequences
+    /// can be solved together ([`super::newton4`]).
+    pub fn attempt(&self, own_guess: Option<&Isometry3<f64>>) -> Attempt {
+        match own_guess {
+            Some(g) => Attempt {
+                guess: *g,
+                predicted_step2: None,
+            },
+            None => match self.prediction() {
+                Some((guess, step2)) => Attempt {
+                    guess,
+                    predicted_step2: Some(step2),
+                },
+                None => Attempt {
+                    guess: self.last,
+                    predicted_step2: None,
+                },
+            },
+        }
+    }
+
+    /// Finishes the row begun by `attempt`, whose solve gave `first`: keeps it, or makes
+    /// the later attempts with `solve`, and records the row's solution. The error is that
+    /// of the last attempt.
+    pub fn record<E>(
+        &mut self,
+        attempt: &Attempt,
+        first: Result<FkSolution, E>,
+        mut solve: impl FnMut(&Isometry3<f64>) -> Result<FkSolution, E>,
+    ) -> Result<FkSolution, E> {
+        let (guess, first) = match attempt.predicted_step2 {
+            Some(step2) => match first {
+                // Within half the step: a quarter of its square.
+                Ok(s) if self.distance2(&s.pose, &attempt.guess) <= 0.25 * step2 => (None, Ok(s)),
+                _ => (Some(self.last), solve(&self.last)),
+            },
+            None => (Some(attempt.guess), first),
         };
-        let r = r.unwrap_or_else(|| {
-            let r = solve(&guess);
-            if r.is_err() && guess != self.home {
-                solve(&self.home)
-            } else {
-                r
-            }
-        });
+        let r = match guess {
+            Some(guess) if first.is_err() && guess != self.home => solve(&self.home),
+            _ => first,
+        };
         match &r {
             Ok(s) => {
                 self.before = self.last_solved.then_some(self.last);
@@ -154,6 +180,15 @@ impl WarmStart {
         }
         r
     }
+}
+
+/// The first attempt at a row of a [`WarmStart`] sequence ([`WarmStart::attempt`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Attempt {
+    /// The guess to solve from.
+    pub guess: Isometry3<f64>,
+    /// When the guess is the prediction: the square of the step it extrapolates, m².
+    predicted_step2: Option<f64>,
 }
 
 #[cfg(test)]

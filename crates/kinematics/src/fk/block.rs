@@ -1,0 +1,203 @@
+//! A block of a batch: rows solved as [`LANES`] warm-started sequences side by side.
+
+use super::lanes::{newton4, LANES};
+use super::{newton, FkError, FkSolution, NewtonOptions, WarmStart};
+use crate::Geometry;
+use nalgebra::Isometry3;
+
+/// One row of a batch: six leg lengths and, optionally, a guess of its own.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BatchRow {
+    /// `l1..l6`, m.
+    pub lengths: [f64; 6],
+    /// The row's own guess (else the warm start's).
+    pub guess: Option<Isometry3<f64>>,
+}
+
+/// How the rows of a block are solved.
+#[derive(Clone, Copy)]
+pub enum BlockSolver<'a> {
+    /// [`newton`], four rows at a time ([`newton4`]): the same results, bit for bit.
+    Newton(NewtonOptions),
+    /// Any other solve of one row from a guess (the constraint formulation), row by row.
+    Each(&'a dyn Fn(&[f64; 6], &Isometry3<f64>) -> Result<FkSolution, FkError>),
+}
+
+/// The rows of one sequence of a block of `n` rows: the block cut into [`LANES`]
+/// consecutive runs of `⌈n / LANES⌉` rows (the last ones shorter or empty).
+pub fn sequences(n: usize) -> [std::ops::Range<usize>; LANES] {
+    let per = n.div_ceil(LANES);
+    std::array::from_fn(|j| (j * per).min(n)..((j + 1) * per).min(n))
+}
+
+/// Solves a block of a batch into `out` (cleared first; `out[i]` is row `i`'s result).
+///
+/// The block is cut into [`LANES`] runs of consecutive rows ([`sequences`]), each one
+/// warm-started sequence ([`WarmStart`]) whose first row starts from `first_guess`; the
+/// runs advance together, their rows' first attempts solved at once by [`newton4`]. The
+/// results depend only on the rows and `first_guess`, not on how many blocks run at once
+/// or where. Allocation-free once `out` has grown to the block's size.
+///
+/// ```
+/// use stewart_kinematics::{builtin_cpr, fk, leg_lengths, sample};
+/// let g = builtin_cpr();
+/// let rows: Vec<fk::BatchRow> = (0..100)
+///     .map(|k| fk::BatchRow {
+///         lengths: leg_lengths(&g, &sample::smooth_path(&g, k as f64 * 1e-3)),
+///         guess: None,
+///     })
+///     .collect();
+/// let mut out = Vec::new();
+/// let newton = fk::BlockSolver::Newton(fk::NewtonOptions::default());
+/// fk::solve_block(&g, &g.home_pose(), &rows, newton, &mut out);
+/// assert!(out.iter().all(|r| r.as_ref().is_ok_and(|s| s.residual <= 1e-12)));
+/// ```
+pub fn solve_block(
+    g: &Geometry,
+    first_guess: &Isometry3<f64>,
+    rows: &[BatchRow],
+    solver: BlockSolver,
+    out: &mut Vec<Result<FkSolution, FkError>>,
+) {
+    out.clear();
+    out.resize(rows.len(), Err(FkError::InvalidGuess));
+    let runs = sequences(rows.len());
+    // One start cloned: `WarmStart::new` finds the home pose by bisection.
+    let start = WarmStart::new(g, *first_guess);
+    let mut warm: [WarmStart; LANES] = std::array::from_fn(|_| start.clone());
+    for k in 0..runs[0].len() {
+        let index: [Option<usize>; LANES] =
+            std::array::from_fn(|j| Some(runs[j].start + k).filter(|&i| i < runs[j].end));
+        let attempt = std::array::from_fn::<_, LANES, _>(|j| {
+            index[j].map(|i| warm[j].attempt(rows[i].guess.as_ref()))
+        });
+        match solver {
+            BlockSolver::Newton(opts) => {
+                let lanes = std::array::from_fn(|j| match (index[j], &attempt[j]) {
+                    (Some(i), Some(a)) => Some((&rows[i].lengths, &a.guess)),
+                    _ => None,
+                });
+                let first = newton4(g, lanes, &opts);
+                for (j, first) in first.into_iter().enumerate() {
+                    if let (Some(i), Some(a), Some(first)) = (index[j], &attempt[j], first) {
+                        let l = &rows[i].lengths;
+                        out[i] = warm[j].record(a, first, |guess| newton(g, l, guess, &opts));
+                    }
+                }
+            }
+            BlockSolver::Each(solve) => {
+                for j in 0..LANES {
+                    if let (Some(i), Some(a)) = (index[j], &attempt[j]) {
+                        let l = &rows[i].lengths;
+                        let first = solve(l, &a.guess);
+                        out[i] = warm[j].record(a, first, |guess| solve(l, guess));
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{builtin_cpr, leg_lengths, sample};
+
+    #[test]
+    fn a_block_is_cut_into_four_consecutive_runs() {
+        assert_eq!(sequences(1024), [0..256, 256..512, 512..768, 768..1024]);
+        assert_eq!(sequences(10), [0..3, 3..6, 6..9, 9..10]);
+        assert_eq!(sequences(5), [0..2, 2..4, 4..5, 5..5]);
+        assert_eq!(sequences(1), [0..1, 1..1, 1..1, 1..1]);
+        assert_eq!(sequences(0), [0..0, 0..0, 0..0, 0..0]);
+        for n in 0..200 {
+            let runs = sequences(n);
+            assert_eq!(runs[0].start, 0);
+            assert_eq!(runs[LANES - 1].end, n);
+            assert!(runs.windows(2).all(|w| w[0].end == w[1].start));
+        }
+    }
+
+    /// The rows of a smooth path, with a jump, a bad row, an unreachable row and rows of
+    /// their own guesses in it.
+    fn rows() -> Vec<BatchRow> {
+        let g = builtin_cpr();
+        let mut rows: Vec<BatchRow> = (0..1000)
+            .map(|k| BatchRow {
+                lengths: leg_lengths(&g, &sample::smooth_path(&g, k as f64 * 1e-3)),
+                guess: None,
+            })
+            .collect();
+        rows[100].lengths = leg_lengths(&g, &sample::smooth_path(&g, 40.0));
+        rows[300].lengths[2] = f64::NAN;
+        rows[301].lengths = [0.01, 3.0, 0.01, 3.0, 0.01, 3.0];
+        rows[600].guess = Some(sample::smooth_path(&g, 0.6));
+        rows[601].guess = Some(Isometry3::translation(f64::NAN, 0.0, 0.0));
+        rows
+    }
+
+    #[test]
+    fn each_run_is_the_warm_start_of_its_rows_bit_for_bit() {
+        let g = builtin_cpr();
+        let opts = NewtonOptions::default();
+        let rows = rows();
+        let mut out = Vec::new();
+        solve_block(
+            &g,
+            &g.home_pose(),
+            &rows,
+            BlockSolver::Newton(opts),
+            &mut out,
+        );
+        assert_eq!(out.len(), rows.len());
+        for run in sequences(rows.len()) {
+            let mut warm = WarmStart::new(&g, g.home_pose());
+            for i in run {
+                let r = &rows[i];
+                let want = warm.solve(r.guess.as_ref(), |p| newton(&g, &r.lengths, p, &opts));
+                // By their debug text: every bit, NaN equal to NaN.
+                assert_eq!(format!("{:?}", out[i]), format!("{want:?}"), "row {i}");
+            }
+        }
+        assert!(out[300].is_err() && out[301].is_err());
+        assert_eq!(out.iter().filter(|r| r.is_err()).count(), 2);
+    }
+
+    #[test]
+    fn the_constraint_formulation_runs_the_same_sequences() {
+        let g = builtin_cpr();
+        let opts = NewtonOptions::default();
+        let model = super::super::ConstraintFk::new(&g).unwrap();
+        let rows = &rows()[..40];
+        let solve = |l: &[f64; 6], p: &Isometry3<f64>| model.solve(l, p, &opts);
+        let mut out = Vec::new();
+        solve_block(
+            &g,
+            &g.home_pose(),
+            rows,
+            BlockSolver::Each(&solve),
+            &mut out,
+        );
+        for run in sequences(rows.len()) {
+            let mut warm = WarmStart::new(&g, g.home_pose());
+            for i in run {
+                let r = &rows[i];
+                let want = warm.solve(r.guess.as_ref(), |p| solve(&r.lengths, p));
+                assert_eq!(format!("{:?}", out[i]), format!("{want:?}"), "row {i}");
+            }
+        }
+        let mut newton = Vec::new();
+        solve_block(
+            &g,
+            &g.home_pose(),
+            rows,
+            BlockSolver::Newton(opts),
+            &mut newton,
+        );
+        for (a, b) in out.iter().zip(&newton) {
+            let (a, b) = (a.as_ref().unwrap().pose, b.as_ref().unwrap().pose);
+            assert!((a.translation.vector - b.translation.vector).norm() < 1e-10);
+            assert!(a.rotation.angle_to(&b.rotation) < 1e-10);
+        }
+    }
+}
