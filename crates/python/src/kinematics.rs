@@ -15,8 +15,8 @@ use stewart_kinematics::rows;
 use stewart_kinematics::workspace::{margins, Limit, Limits};
 use stewart_kinematics::{assembly, fk as kfk, Geometry, Isometry3};
 
-/// Rows per parallel block, and per warm-started sequence of FK solves: the block of
-/// `stewart fk --batch`, so that the same rows give the same poses.
+/// Rows per parallel block of FK solves (four warm-started sequences, `fk::solve_block`):
+/// the block of `stewart fk --batch`, so that the same rows give the same poses.
 pub const BLOCK: usize = 1024;
 
 fn slice<'a>(name: &str, a: &'a PyReadonlyArrayDyn<'_, f64>) -> Res<&'a [f64]> {

@@ -8,8 +8,9 @@
 //! once and their buffers are reused, so memory stays bounded whatever the size of the
 //! input.
 //!
-//! Warm start: each block is one warm-started sequence ([`fk::WarmStart`]). Its first row
-//! starts from its own guess columns, else from `--guess` (the home pose by default),
+//! Warm start: each block is four warm-started sequences of consecutive rows, solved side
+//! by side four rows at a time ([`fk::solve_block`], [`fk::newton4`]). A sequence's first
+//! row starts from its own guess columns, else from `--guess` (the home pose by default),
 //! exactly as the first row of the file; every later row from its guess columns, else
 //! from the extrapolation of the two solutions before it (when they are close), else
 //! from the solution of the row before it. A warm start that fails is retried once from
@@ -31,7 +32,7 @@ use std::time::Instant;
 use stewart_formats::batch::{self as table, Line, PoseRecord, Row};
 use stewart_kinematics::{assembly, fk, pose, Geometry, Isometry3};
 
-/// Data rows per block: the unit of parallel work and of a warm-started sequence.
+/// Data rows per block: the unit of parallel work, four warm-started sequences of 256.
 pub const CHUNK: usize = 1024;
 /// Data rows per block with `--method all`: rows take milliseconds each and start from no
 /// guess, so each row is a block of its own and the workers share even a short batch.

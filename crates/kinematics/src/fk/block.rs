@@ -14,13 +14,16 @@ pub struct BatchRow {
     pub guess: Option<Isometry3<f64>>,
 }
 
+/// A solve of one row from a guess: `(lengths, guess) → solution`.
+pub type RowSolve<'a> = dyn Fn(&[f64; 6], &Isometry3<f64>) -> Result<FkSolution, FkError> + 'a;
+
 /// How the rows of a block are solved.
 #[derive(Clone, Copy)]
 pub enum BlockSolver<'a> {
     /// [`newton`], four rows at a time ([`newton4`]): the same results, bit for bit.
     Newton(NewtonOptions),
     /// Any other solve of one row from a guess (the constraint formulation), row by row.
-    Each(&'a dyn Fn(&[f64; 6], &Isometry3<f64>) -> Result<FkSolution, FkError>),
+    Each(&'a RowSolve<'a>),
 }
 
 /// The rows of one sequence of a block of `n` rows: the block cut into [`LANES`]

@@ -14,6 +14,9 @@
 //! iteration limit, an invalid input) is handed to [`newton`] itself from its own guess.
 //! Either way a lane's result is bit for bit [`newton`]'s (tested).
 
+// Lane loops are indexed: the form the compiler turns into vector instructions.
+#![allow(clippy::needless_range_loop)]
+
 use super::legsolve::MIN_VOLUME;
 use super::newton::{exp_series, FkError, FkSolution, NewtonOptions};
 use super::{check_lengths, effective_tolerance, newton};
@@ -602,7 +605,7 @@ mod tests {
         let mut in_kernel = 0;
         for (n, four) in rows.chunks(LANES).enumerate() {
             let lanes: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES] = std::array::from_fn(|k| {
-                let empty = empty_every > 0 && (n * LANES + k) % empty_every == 0;
+                let empty = empty_every > 0 && (n * LANES + k).is_multiple_of(empty_every);
                 four.get(k).filter(|_| !empty).map(|(l, p)| (l, p))
             });
             let lane = newton4_lanes(&g, lanes, &opts);
@@ -675,5 +678,35 @@ mod tests {
             "unreachable lengths: {:?}",
             second[2]
         );
+    }
+
+    proptest::proptest! {
+        /// Any four rows, each a pose of the workspace and a guess up to 0.1 m and 0.1 rad
+        /// from it (or a lane left empty): every lane's result is `newton`'s, bit for bit.
+        #[test]
+        fn any_four_rows_are_newtons(
+            seed in 0u64..1_000_000,
+            near in proptest::array::uniform4(0.0f64..0.1),
+            empty in proptest::array::uniform4(0u8..8),
+        ) {
+            let g = builtin_cpr();
+            let bx = sample::PoseBox::for_geometry(&g);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let rows: Vec<([f64; 6], Isometry3<f64>)> = near
+                .iter()
+                .map(|&d| {
+                    let truth = sample::workspace_pose(&g, &bx, &mut rng).unwrap();
+                    (leg_lengths(&g, &truth), sample::nudged(&truth, d, d))
+                })
+                .collect();
+            let opts = NewtonOptions::default();
+            let lanes: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES] =
+                std::array::from_fn(|k| (empty[k] != 0).then_some((&rows[k].0, &rows[k].1)));
+            let got = newton4(&g, lanes, &opts);
+            for k in 0..LANES {
+                let want = lanes[k].map(|(l, p)| newton(&g, l, p, &opts));
+                proptest::prop_assert_eq!(format!("{:?}", got[k]), format!("{want:?}"));
+            }
+        }
     }
 }

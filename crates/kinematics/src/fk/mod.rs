@@ -20,7 +20,7 @@ mod newton;
 mod solve6;
 mod warm;
 
-pub use block::{sequences, solve_block, BatchRow, BlockSolver};
+pub use block::{sequences, solve_block, BatchRow, BlockSolver, RowSolve};
 pub use constraints::{constraints, ConstraintFk};
 pub use lanes::{newton4, LANES};
 pub use newton::{newton, FkError, FkSolution, NewtonOptions};
