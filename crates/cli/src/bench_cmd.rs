@@ -37,6 +37,8 @@ struct BenchOutput {
     ik_batch_rows: usize,
     ik_batch_ns: f64,
     fk_newton_warm_ns: f64,
+    /// The same warm solves four rows at a time (`fk::newton4`), per row.
+    fk_newton4_warm_ns: f64,
     fk_newton_cold_ns: f64,
     fk_constraints_us: f64,
     fk_all_ms: f64,
@@ -110,6 +112,23 @@ pub fn run(args: &BenchArgs) -> CliResult {
             }
         })
     });
+    let fk_newton4_warm_ns = median_pass(|| {
+        let start = Instant::now();
+        for _ in 0..reps {
+            for (l, w) in lengths.chunks(fk::LANES).zip(warm.chunks(fk::LANES)) {
+                let lanes = std::array::from_fn(|k| l.get(k).zip(w.get(k)));
+                for r in fk::newton4(&g, black_box(lanes), &opts)
+                    .into_iter()
+                    .flatten()
+                {
+                    if r.is_err() {
+                        failed += 1;
+                    }
+                }
+            }
+        }
+        start.elapsed().as_nanos() as f64 / (reps * lengths.len()) as f64
+    });
     let fk_newton_cold_ns = median_pass(|| {
         time_per_item_zip(reps.div_ceil(4), &lengths, &poses, |l, _| {
             if fk::newton(&g, black_box(l), black_box(&home), &opts).is_err() {
@@ -172,6 +191,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
         ik_batch_rows: IK_BATCH_ROWS,
         ik_batch_ns,
         fk_newton_warm_ns,
+        fk_newton4_warm_ns,
         fk_newton_cold_ns,
         fk_constraints_us,
         fk_all_ms,
@@ -184,6 +204,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
              ik                      {:>10.1} ns\n\
              ik batch, 10^6 rows     {:>10.1} ns per row\n\
              fk newton, warm start   {:>10.1} ns\n\
+             fk newton, 4 at a time  {:>10.1} ns per row\n\
              fk newton, cold (home)  {:>10.1} ns\n\
              fk constraints (eq. 4)  {:>10.2} us\n\
              fk all assembly modes   {:>10.3} ms\n",
@@ -192,6 +213,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             out.ik_ns,
             out.ik_batch_ns,
             out.fk_newton_warm_ns,
+            out.fk_newton4_warm_ns,
             out.fk_newton_cold_ns,
             out.fk_constraints_us,
             out.fk_all_ms

@@ -265,6 +265,7 @@ fn bench_prints_the_contract_keys() {
     for k in [
         "ik_ns",
         "fk_newton_warm_ns",
+        "fk_newton4_warm_ns",
         "fk_newton_cold_ns",
         "fk_constraints_us",
         "fk_all_ms",
