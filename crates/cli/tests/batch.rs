@@ -327,9 +327,9 @@ fn bad_input_after_output_leaves_no_file_and_ends_the_stream() {
     assert!(poses.ends_with(",ok\n"));
 }
 
-/// The poses do not depend on the number of threads, and the rows of one block are
-/// warm-started from each other (fewer Newton iterations) while the first row of each block
-/// starts from the home pose.
+/// The poses do not depend on the number of threads, and the rows of one sequence are
+/// warm-started from each other (fewer Newton iterations) while the first row of each
+/// sequence (every 256 rows: a block of 1024 is four) starts from the home pose.
 #[test]
 fn results_do_not_depend_on_the_threads() {
     let rows = warm_rows(7000, 0.2);
@@ -340,13 +340,6 @@ fn results_do_not_depend_on_the_threads() {
         let other = stdout_of(stewart().args(["fk", "--batch", &p, "--threads", threads]));
         assert!(one == other, "--threads {threads} differs from --threads 1");
     }
-    let cold = stdout_of(stewart().args([
-        "fk",
-        "--lengths",
-        &rows[1024].map(|x| x.to_string()).join(","),
-        "--json",
-    ]));
-    let cold = json(cold.as_bytes());
     let lines: Vec<&str> = one.lines().collect();
     let iterations = |k: usize| {
         lines[1 + k]
@@ -356,16 +349,28 @@ fn results_do_not_depend_on_the_threads() {
             .parse::<u64>()
             .unwrap()
     };
-    assert_eq!(
-        iterations(1024),
-        cold["solutions"][0]["iterations"].as_u64().unwrap()
-    );
-    assert!(
-        iterations(1024) > iterations(1023),
-        "{} {}",
-        iterations(1024),
-        iterations(1023)
-    );
+    // Row 1024 starts a block, row 256 the second sequence of the first block: both are
+    // solved from home, as a single cold solve is.
+    for start in [1024, 256] {
+        let cold = stdout_of(stewart().args([
+            "fk",
+            "--lengths",
+            &rows[start].map(|x| x.to_string()).join(","),
+            "--json",
+        ]));
+        let cold = json(cold.as_bytes());
+        assert_eq!(
+            iterations(start),
+            cold["solutions"][0]["iterations"].as_u64().unwrap(),
+            "row {start}"
+        );
+        assert!(
+            iterations(start) > iterations(start - 1),
+            "row {start}: {} {}",
+            iterations(start),
+            iterations(start - 1)
+        );
+    }
     // The pose of every row reproduces its lengths (inverse kinematics of the output).
     let g = stewart_kinematics::builtin_cpr();
     for (k, row) in rows.iter().enumerate().step_by(97) {

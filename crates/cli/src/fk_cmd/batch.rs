@@ -8,8 +8,8 @@
 //! once and their buffers are reused, so memory stays bounded whatever the size of the
 //! input.
 //!
-//! Warm start: each block is four warm-started sequences of consecutive rows, solved side
-//! by side four rows at a time ([`fk::solve_block`], [`fk::newton4`]). A sequence's first
+//! Warm start: each block is four warm-started sequences of [`fk::RUN`] consecutive rows
+//! (fewer in a short last block), solved side by side four rows at a time ([`fk::solve_block`], [`fk::newton4`]). A sequence's first
 //! row starts from its own guess columns, else from `--guess` (the home pose by default),
 //! exactly as the first row of the file; every later row from its guess columns, else
 //! from the extrapolation of the two solutions before it (when they are close), else

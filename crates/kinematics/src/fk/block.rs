@@ -26,20 +26,25 @@ pub enum BlockSolver<'a> {
     Each(&'a RowSolve<'a>),
 }
 
-/// The rows of one sequence of a block of `n` rows: the block cut into [`LANES`]
-/// consecutive runs of `⌈n / LANES⌉` rows (the last ones shorter or empty).
-pub fn sequences(n: usize) -> [std::ops::Range<usize>; LANES] {
-    let per = n.div_ceil(LANES);
-    std::array::from_fn(|j| (j * per).min(n)..((j + 1) * per).min(n))
+/// Rows of a warm-started sequence of a block: a new sequence begins every `RUN` rows
+/// from the block's start (the batches' blocks of 1,024 rows are four of them).
+pub const RUN: usize = 256;
+
+/// The warm-started sequences of a block of `n` rows, [`LANES`] at a time: group `m`
+/// holds the runs of [`RUN`] consecutive rows from row `m · LANES · RUN` (the last runs
+/// shorter or empty). A block of at most [`RUN`] rows is one sequence.
+pub fn sequences(n: usize, group: usize) -> [std::ops::Range<usize>; LANES] {
+    let base = group * LANES * RUN;
+    std::array::from_fn(|j| (base + j * RUN).min(n)..(base + (j + 1) * RUN).min(n))
 }
 
 /// Solves a block of a batch into `out` (cleared first; `out[i]` is row `i`'s result).
 ///
-/// The block is cut into [`LANES`] runs of consecutive rows ([`sequences`]), each one
-/// warm-started sequence ([`WarmStart`]) whose first row starts from `first_guess`; the
-/// runs advance together, their rows' first attempts solved at once by [`newton4`]. The
-/// results depend only on the rows and `first_guess`, not on how many blocks run at once
-/// or where. Allocation-free once `out` has grown to the block's size.
+/// The block is cut into runs of [`RUN`] consecutive rows ([`sequences`]), each one
+/// warm-started sequence ([`WarmStart`]) whose first row starts from `first_guess`;
+/// [`LANES`] runs advance together, their rows' first attempts solved at once by
+/// [`newton4`]. The results depend only on the rows and `first_guess`, not on how many
+/// blocks run at once or where. Allocation-free once `out` has grown to the block's size.
 ///
 /// ```
 /// use stewart_kinematics::{builtin_cpr, fk, leg_lengths, sample};
@@ -64,10 +69,24 @@ pub fn solve_block(
 ) {
     out.clear();
     out.resize(rows.len(), Err(FkError::InvalidGuess));
-    let runs = sequences(rows.len());
     // One start cloned: `WarmStart::new` finds the home pose by bisection.
     let start = WarmStart::new(g, *first_guess);
-    let mut warm: [WarmStart; LANES] = std::array::from_fn(|_| start.clone());
+    for group in 0..rows.len().div_ceil(LANES * RUN) {
+        let runs = sequences(rows.len(), group);
+        let mut warm: [WarmStart; LANES] = std::array::from_fn(|_| start.clone());
+        solve_runs(g, rows, &runs, &mut warm, solver, out);
+    }
+}
+
+/// Advances the sequences `runs` of `rows` together, each with its warm start.
+fn solve_runs(
+    g: &Geometry,
+    rows: &[BatchRow],
+    runs: &[std::ops::Range<usize>; LANES],
+    warm: &mut [WarmStart; LANES],
+    solver: BlockSolver,
+    out: &mut [Result<FkSolution, FkError>],
+) {
     for k in 0..runs[0].len() {
         let index: [Option<usize>; LANES] =
             std::array::from_fn(|j| Some(runs[j].start + k).filter(|&i| i < runs[j].end));
@@ -107,17 +126,24 @@ mod tests {
     use crate::{builtin_cpr, leg_lengths, sample};
 
     #[test]
-    fn a_block_is_cut_into_four_consecutive_runs() {
-        assert_eq!(sequences(1024), [0..256, 256..512, 512..768, 768..1024]);
-        assert_eq!(sequences(10), [0..3, 3..6, 6..9, 9..10]);
-        assert_eq!(sequences(5), [0..2, 2..4, 4..5, 5..5]);
-        assert_eq!(sequences(1), [0..1, 1..1, 1..1, 1..1]);
-        assert_eq!(sequences(0), [0..0, 0..0, 0..0, 0..0]);
-        for n in 0..200 {
-            let runs = sequences(n);
-            assert_eq!(runs[0].start, 0);
-            assert_eq!(runs[LANES - 1].end, n);
-            assert!(runs.windows(2).all(|w| w[0].end == w[1].start));
+    fn a_block_is_cut_into_runs_of_256_rows() {
+        assert_eq!(sequences(1024, 0), [0..256, 256..512, 512..768, 768..1024]);
+        assert_eq!(sequences(300, 0), [0..256, 256..300, 300..300, 300..300]);
+        assert_eq!(sequences(256, 0), [0..256, 256..256, 256..256, 256..256]);
+        assert_eq!(sequences(3, 0), [0..3, 3..3, 3..3, 3..3]);
+        assert_eq!(sequences(0, 0), [0..0, 0..0, 0..0, 0..0]);
+        assert_eq!(
+            sequences(1100, 1),
+            [1024..1100, 1100..1100, 1100..1100, 1100..1100]
+        );
+        for n in [0usize, 1, 255, 256, 257, 1023, 1024, 1025, 3000] {
+            let runs: Vec<_> = (0..n.div_ceil(LANES * RUN))
+                .flat_map(|m| sequences(n, m))
+                .collect();
+            assert!(runs.windows(2).all(|w| w[0].end == w[1].start), "{n}");
+            assert_eq!(runs.first().map_or(0, |r| r.start), 0);
+            assert_eq!(runs.last().map_or(0, |r| r.end), n);
+            assert!(runs.iter().all(|r| r.len() <= RUN));
         }
     }
 
@@ -125,7 +151,7 @@ mod tests {
     /// their own guesses in it.
     fn rows() -> Vec<BatchRow> {
         let g = builtin_cpr();
-        let mut rows: Vec<BatchRow> = (0..1000)
+        let mut rows: Vec<BatchRow> = (0..1300)
             .map(|k| BatchRow {
                 lengths: leg_lengths(&g, &sample::smooth_path(&g, k as f64 * 1e-3)),
                 guess: None,
@@ -153,9 +179,9 @@ mod tests {
             &mut out,
         );
         assert_eq!(out.len(), rows.len());
-        for run in sequences(rows.len()) {
+        for run in (0..rows.len()).step_by(RUN) {
             let mut warm = WarmStart::new(&g, g.home_pose());
-            for i in run {
+            for i in run..(run + RUN).min(rows.len()) {
                 let r = &rows[i];
                 let want = warm.solve(r.guess.as_ref(), |p| newton(&g, &r.lengths, p, &opts));
                 // By their debug text: every bit, NaN equal to NaN.
@@ -171,7 +197,7 @@ mod tests {
         let g = builtin_cpr();
         let opts = NewtonOptions::default();
         let model = super::super::ConstraintFk::new(&g).unwrap();
-        let rows = &rows()[..40];
+        let rows = &rows()[..300];
         let solve = |l: &[f64; 6], p: &Isometry3<f64>| model.solve(l, p, &opts);
         let mut out = Vec::new();
         solve_block(
@@ -181,9 +207,9 @@ mod tests {
             BlockSolver::Each(&solve),
             &mut out,
         );
-        for run in sequences(rows.len()) {
+        for run in (0..rows.len()).step_by(RUN) {
             let mut warm = WarmStart::new(&g, g.home_pose());
-            for i in run {
+            for i in run..(run + RUN).min(rows.len()) {
                 let r = &rows[i];
                 let want = warm.solve(r.guess.as_ref(), |p| solve(&r.lengths, p));
                 assert_eq!(format!("{:?}", out[i]), format!("{want:?}"), "row {i}");

@@ -5,7 +5,8 @@
 //! equations of seed eqs. (2)–(3), the Newton step by elimination of the translation
 //! ([`super::legsolve`]) and the exact update on SO(3). Written on four-wide arrays, the
 //! compiler turns them into vector instructions (256-bit ones where the processor has
-//! them, detected at run time), so that four independent rows cost about what one did.
+//! them, detected at run time): four independent rows cost about what two did one at a time
+//! (`stewart bench`: `fk_newton4_warm_ns` against `fk_newton_warm_ns`).
 //!
 //! The lanes run in lockstep on the common path of a warm start: full Newton steps, each
 //! accepted by the line search's first test, rotations small enough for the series of the
@@ -203,8 +204,7 @@ impl Q4 {
         }
     }
 
-    /// `R b` for the rotation matrix of `self`, with nalgebra's matrix entries and its
-    /// matrix–vector product (`(R_0 b_x + R_1 b_y) + R_2 b_z`, column by column).
+    /// The rotation matrix of `self`, row by row, with nalgebra's entries.
     #[inline(always)]
     fn rotation(&self) -> [[F4; 3]; 3] {
         let (i, j, k, w) = (self.i, self.j, self.k, self.w);
@@ -224,7 +224,7 @@ impl Q4 {
     }
 }
 
-/// `rot · b`, row by row as nalgebra sums it.
+/// `rot · b` as nalgebra sums it: `(R_i0 b_x + R_i1 b_y) + R_i2 b_z` for each row `i`.
 #[inline(always)]
 fn rotate(rot: &[[F4; 3]; 3], b: &V3) -> V3 {
     let row = |r: &[F4; 3]| r[0] * b.x + r[1] * b.y + r[2] * b.z;
@@ -356,9 +356,7 @@ impl Legs4 {
             .scale(inv_det);
         [dt.x, dt.y, dt.z, dtheta.x, dtheta.y, dtheta.z]
     }
-}
 
-impl Legs4 {
     /// `schur_row` of [`super::legsolve`], lane by lane.
     #[inline(always)]
     fn schur_row<const O: usize>(&self, k: &[V3; 3], inv_det: F4, t: usize) -> (V3, F4) {
@@ -427,8 +425,10 @@ pub fn newton4(
     finish(g, rows, opts, newton4_lanes(g, rows, opts))
 }
 
-/// [`newton4_lanes`] compiled with 256-bit vector instructions. AVX has no fused
-/// multiply–add, so the roundings are those of the portable build.
+/// [`newton4_lanes`] compiled with 256-bit vector instructions. The roundings are those
+/// of the portable build: Rust never fuses a product with a sum on its own, and every
+/// lane operation is the IEEE one (enabling fused multiply–add here would not change
+/// that, but writing `mul_add` would).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 unsafe fn newton4_avx(
@@ -597,10 +597,15 @@ mod tests {
             .collect()
     }
 
-    /// Runs `rows` four at a time through the portable kernel and the vector build and
-    /// checks every lane against `newton`, bit for bit; how many lanes the kernel solved.
+    /// Runs `rows` of `g` four at a time through the portable kernel and the vector build
+    /// and checks every lane against `newton`, bit for bit, and the kernel's choices: a
+    /// lane is solved in the kernel exactly when `newton` stays on the common path.
+    /// How many lanes the kernel solved.
     fn check(rows: &[([f64; 6], Isometry3<f64>)], empty_every: usize) -> usize {
-        let g = builtin_cpr();
+        check_on(&builtin_cpr(), rows, empty_every)
+    }
+
+    fn check_on(g: &Geometry, rows: &[([f64; 6], Isometry3<f64>)], empty_every: usize) -> usize {
         let opts = NewtonOptions::default();
         let mut in_kernel = 0;
         for (n, four) in rows.chunks(LANES).enumerate() {
@@ -608,17 +613,28 @@ mod tests {
                 let empty = empty_every > 0 && (n * LANES + k).is_multiple_of(empty_every);
                 four.get(k).filter(|_| !empty).map(|(l, p)| (l, p))
             });
-            let lane = newton4_lanes(&g, lanes, &opts);
+            let lane = newton4_lanes(g, lanes, &opts);
             in_kernel += lane.iter().filter(|l| matches!(l, Lane::Done(_))).count();
-            let got = newton4(&g, lanes, &opts);
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: the processor has AVX (detected just above).
+                let vector = unsafe { newton4_avx(g, lanes, &opts) };
+                assert!(vector == lane, "the vector build chose otherwise");
+            }
+            let got = newton4(g, lanes, &opts);
             // Compared by their debug text: every bit of every number, NaN equal to NaN.
             let same = |a: &dyn std::fmt::Debug, b: &dyn std::fmt::Debug| {
                 format!("{a:?}") == format!("{b:?}")
             };
-            let portable = finish(&g, lanes, &opts, lane);
+            let portable = finish(g, lanes, &opts, lane);
             assert!(same(&portable, &got), "the vector build differs");
             for k in 0..LANES {
-                let want = lanes[k].map(|(l, p)| newton(&g, l, p, &opts));
+                let want = lanes[k].map(|(l, p)| newton(g, l, p, &opts));
+                let common = super::super::newton::COMMON_PATH.get();
+                if lanes[k].is_some() {
+                    let done = matches!(lane[k], Lane::Done(_));
+                    assert_eq!(done, common, "row {}: in the kernel {done}", n * LANES + k);
+                }
                 assert!(
                     same(&got[k], &want),
                     "row {}: {:?} against {want:?}",
@@ -648,6 +664,52 @@ mod tests {
             solved > 100 && solved < 1200 - 1200 / 7,
             "{solved} lanes in the kernel"
         );
+    }
+
+    #[test]
+    fn lanes_whose_leg_triples_are_coplanar_leave_the_kernel() {
+        let (g, truth) = super::super::newton::tests::coplanar_triples();
+        let lengths = leg_lengths(&g, &truth);
+        let rows: Vec<_> = (1..=8)
+            .map(|k| {
+                (
+                    lengths,
+                    sample::nudged(&truth, 1e-4 * k as f64, 1e-4 * k as f64),
+                )
+            })
+            .collect();
+        // Every lane needs the pivoted elimination: none is solved in the kernel, and
+        // every result is newton's.
+        assert_eq!(check_on(&g, &rows, 0), 0);
+    }
+
+    #[test]
+    fn lanes_whose_triples_are_below_the_volume_bound_leave_the_kernel() {
+        // Volumes about 5e-4, under `MIN_VOLUME`: the elimination would still give a
+        // usable step, but `newton` takes the pivoted one, so the kernel must not.
+        let (g, truth) = super::super::newton::tests::tilted_triples(3.8e-4);
+        let lengths = leg_lengths(&g, &truth);
+        let rows: Vec<_> = (1..=8)
+            .map(|k| {
+                (
+                    lengths,
+                    sample::nudged(&truth, 1e-4 * k as f64, 1e-4 * k as f64),
+                )
+            })
+            .collect();
+        assert_eq!(check_on(&g, &rows, 0), 0);
+        // Tilted ten times more, the triples are well posed and the kernel solves them.
+        let (g, truth) = super::super::newton::tests::tilted_triples(3.8e-3);
+        let lengths = leg_lengths(&g, &truth);
+        let rows: Vec<_> = (1..=8)
+            .map(|k| {
+                (
+                    lengths,
+                    sample::nudged(&truth, 1e-4 * k as f64, 1e-4 * k as f64),
+                )
+            })
+            .collect();
+        assert_eq!(check_on(&g, &rows, 0), 8);
     }
 
     #[test]

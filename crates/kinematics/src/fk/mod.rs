@@ -20,11 +20,11 @@ mod newton;
 mod solve6;
 mod warm;
 
-pub use block::{sequences, solve_block, BatchRow, BlockSolver, RowSolve};
+pub use block::{sequences, solve_block, BatchRow, BlockSolver, RowSolve, RUN};
 pub use constraints::{constraints, ConstraintFk};
 pub use lanes::{newton4, LANES};
 pub use newton::{newton, FkError, FkSolution, NewtonOptions};
-pub use warm::{Attempt, WarmStart, PREDICT_MAX_STEP, PREDICT_MIN_STEP};
+pub use warm::{WarmStart, PREDICT_MAX_STEP, PREDICT_MIN_STEP};
 
 /// The tolerance actually applied to a leg-length residual: the requested one, or the
 /// rounding floor of the residual, `8 ε` times the largest length or joint coordinate

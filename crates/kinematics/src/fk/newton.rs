@@ -73,6 +73,21 @@ pub enum FkError {
     },
 }
 
+#[cfg(test)]
+thread_local! {
+    /// Whether the thread's last [`newton`] stayed on the common path that
+    /// [`super::newton4`] keeps in its lanes: converged, every step the full one, the
+    /// elimination of [`solve_legs`] used and the series of [`exp_rotation`].
+    pub(super) static COMMON_PATH: std::cell::Cell<bool> = const { std::cell::Cell::new(true) };
+}
+
+/// Records (in tests) that [`newton`] left the common path.
+#[inline(always)]
+fn off_path() {
+    #[cfg(test)]
+    COMMON_PATH.set(false);
+}
+
 /// The six leg equations of seed eqs. (2)–(3) at one pose, with their Newton system.
 ///
 /// `f_i = C_i − l_i` with `C_i = |r_i|`, `r_i = t + R b_i − a_i`. The leg Jacobian's row
@@ -152,6 +167,7 @@ impl LegEquations {
         if let Some(x) = solve_legs(&self.r, &self.m, &self.c, &self.y) {
             return Some(x);
         }
+        off_path();
         let mut j: [[f64; 6]; 6] = std::array::from_fn(|i| {
             [
                 self.r[i].x,
@@ -220,6 +236,22 @@ pub fn newton(
     guess: &Isometry3<f64>,
     opts: &NewtonOptions,
 ) -> Result<FkSolution, FkError> {
+    #[cfg(test)]
+    COMMON_PATH.set(true);
+    let r = newton_from(g, lengths, guess, opts);
+    if r.is_err() {
+        off_path();
+    }
+    r
+}
+
+#[inline(always)]
+fn newton_from(
+    g: &Geometry,
+    lengths: &[f64; 6],
+    guess: &Isometry3<f64>,
+    opts: &NewtonOptions,
+) -> Result<FkSolution, FkError> {
     super::check_lengths(lengths)?;
     let tolerance = super::effective_tolerance(g.size(), opts.tolerance, lengths);
     let mut t = guess.translation.vector;
@@ -261,6 +293,9 @@ pub fn newton(
         let mut alpha = 1.0;
         let mut accepted = false;
         for _ in 0..30 {
+            if alpha < 1.0 || (dth * alpha).norm_squared() >= 1e-4 {
+                off_path();
+            }
             let t_n = t + dt * alpha;
             let q_n = exp_rotation(&(dth * alpha)) * q;
             next.evaluate(g, lengths, &t_n, &q_n);
@@ -289,7 +324,7 @@ pub fn newton(
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::{exp_rotation, newton, LegEquations, NewtonOptions};
     use crate::fk::legsolve::solve_legs;
     use crate::{leg_lengths, sample, Geometry};
@@ -309,15 +344,21 @@ mod tests {
     /// A robot whose legs 0, 2, 4 lie in the xz plane and 1, 3, 5 in the yz plane at
     /// `pose`: neither alternating triple spans space, so the Newton step near the
     /// solution comes from the pivoted 6×6 elimination.
-    fn coplanar_triples() -> (Geometry, Isometry3<f64>) {
+    pub(crate) fn coplanar_triples() -> (Geometry, Isometry3<f64>) {
+        tilted_triples(0.0)
+    }
+
+    /// [`coplanar_triples`] with legs 4 and 5 tilted by `tilt` out of their planes: the
+    /// normalized volume of each triple is then about `1.3 tilt`.
+    pub(crate) fn tilted_triples(tilt: f64) -> (Geometry, Isometry3<f64>) {
         let pose = Isometry3::translation(0.0, 0.0, 0.6);
         let legs = [
             Vector3::new(0.3, 0.0, 0.6),
             Vector3::new(0.0, 0.3, 0.6),
             Vector3::new(-0.3, 0.0, 0.6),
             Vector3::new(0.0, -0.3, 0.6),
-            Vector3::new(0.1, 0.0, 0.6),
-            Vector3::new(0.0, 0.1, 0.6),
+            Vector3::new(0.1, tilt, 0.6),
+            Vector3::new(tilt, 0.1, 0.6),
         ];
         let platform: [Vector3<f64>; 6] = std::array::from_fn(|i| {
             let a = i as f64 * std::f64::consts::FRAC_PI_3 + 0.2;

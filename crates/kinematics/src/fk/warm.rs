@@ -127,7 +127,7 @@ impl WarmStart {
     /// last solution (steps 1–3 of [`WarmStart`]). With [`WarmStart::record`] this is
     /// [`WarmStart::solve`] in two halves, so that the first attempts of several sequences
     /// can be solved together ([`super::newton4`]).
-    pub fn attempt(&self, own_guess: Option<&Isometry3<f64>>) -> Attempt {
+    pub(crate) fn attempt(&self, own_guess: Option<&Isometry3<f64>>) -> Attempt {
         match own_guess {
             Some(g) => Attempt {
                 guess: *g,
@@ -148,8 +148,9 @@ impl WarmStart {
 
     /// Finishes the row begun by `attempt`, whose solve gave `first`: keeps it, or makes
     /// the later attempts with `solve`, and records the row's solution. The error is that
-    /// of the last attempt.
-    pub fn record<E>(
+    /// of the last attempt. `attempt` must be this sequence's latest
+    /// [`WarmStart::attempt`], with no `record` since.
+    pub(crate) fn record<E>(
         &mut self,
         attempt: &Attempt,
         first: Result<FkSolution, E>,
@@ -184,9 +185,9 @@ impl WarmStart {
 
 /// The first attempt at a row of a [`WarmStart`] sequence ([`WarmStart::attempt`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Attempt {
+pub(crate) struct Attempt {
     /// The guess to solve from.
-    pub guess: Isometry3<f64>,
+    pub(crate) guess: Isometry3<f64>,
     /// When the guess is the prediction: the square of the step it extrapolates, m².
     predicted_step2: Option<f64>,
 }

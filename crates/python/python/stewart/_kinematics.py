@@ -196,8 +196,9 @@ def fk(
     ``method`` is ``"newton"`` (Newton–Raphson on the six leg equations) or
     ``"constraints"`` (the seed's 49 constraint equations). ``guess`` is ``None`` (the
     home pose), one pose (``(7,)`` or ``(4, 4)``) for the first row, or one per row
-    (``(N, 7)`` or ``(N, 4, 4)``). The rows go in blocks of 1024, each cut into four
-    warm-started sequences of consecutive rows (256 in a whole block) solved side by side:
+    (``(N, 7)`` or ``(N, 4, 4)``). The rows go in blocks of 1024, each cut into
+    warm-started sequences of 256 consecutive rows solved side by side (at most 256 rows
+    are one sequence):
     each sequence's first row starts from ``guess``, each later row from its own guess, else from the
     extrapolation of the two solutions before it when they are close (kept when the
     result lies near it), else from the previous row's solution; a failed warm start is
