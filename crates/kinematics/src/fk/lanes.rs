@@ -666,21 +666,25 @@ mod tests {
         );
     }
 
-    #[test]
-    fn lanes_whose_leg_triples_are_coplanar_leave_the_kernel() {
-        let (g, truth) = super::super::newton::tests::coplanar_triples();
-        let lengths = leg_lengths(&g, &truth);
-        let rows: Vec<_> = (1..=8)
+    /// Eight rows of `truth`'s lengths, guesses 0.1 to 0.8 mm and mrad from it.
+    fn guesses_around(g: &Geometry, truth: &Isometry3<f64>) -> Vec<([f64; 6], Isometry3<f64>)> {
+        let lengths = leg_lengths(g, truth);
+        (1..=8)
             .map(|k| {
                 (
                     lengths,
-                    sample::nudged(&truth, 1e-4 * k as f64, 1e-4 * k as f64),
+                    sample::nudged(truth, 1e-4 * k as f64, 1e-4 * k as f64),
                 )
             })
-            .collect();
+            .collect()
+    }
+
+    #[test]
+    fn lanes_whose_leg_triples_are_coplanar_leave_the_kernel() {
+        let (g, truth) = super::super::newton::tests::coplanar_triples();
         // Every lane needs the pivoted elimination: none is solved in the kernel, and
         // every result is newton's.
-        assert_eq!(check_on(&g, &rows, 0), 0);
+        assert_eq!(check_on(&g, &guesses_around(&g, &truth), 0), 0);
     }
 
     #[test]
@@ -688,28 +692,10 @@ mod tests {
         // Volumes about 5e-4, under `MIN_VOLUME`: the elimination would still give a
         // usable step, but `newton` takes the pivoted one, so the kernel must not.
         let (g, truth) = super::super::newton::tests::tilted_triples(3.8e-4);
-        let lengths = leg_lengths(&g, &truth);
-        let rows: Vec<_> = (1..=8)
-            .map(|k| {
-                (
-                    lengths,
-                    sample::nudged(&truth, 1e-4 * k as f64, 1e-4 * k as f64),
-                )
-            })
-            .collect();
-        assert_eq!(check_on(&g, &rows, 0), 0);
+        assert_eq!(check_on(&g, &guesses_around(&g, &truth), 0), 0);
         // Tilted ten times more, the triples are well posed and the kernel solves them.
         let (g, truth) = super::super::newton::tests::tilted_triples(3.8e-3);
-        let lengths = leg_lengths(&g, &truth);
-        let rows: Vec<_> = (1..=8)
-            .map(|k| {
-                (
-                    lengths,
-                    sample::nudged(&truth, 1e-4 * k as f64, 1e-4 * k as f64),
-                )
-            })
-            .collect();
-        assert_eq!(check_on(&g, &rows, 0), 8);
+        assert_eq!(check_on(&g, &guesses_around(&g, &truth), 0), 8);
     }
 
     #[test]
