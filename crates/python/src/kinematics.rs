@@ -339,6 +339,13 @@ pub fn fk<'py>(
         }
         Method::Newton => None,
     };
+    let each = model
+        .as_ref()
+        .map(|m| move |l: &[f64; 6], guess: &Isometry3<f64>| m.solve(l, guess, &opts));
+    let solver = match &each {
+        Some(solve) => kfk::BlockSolver::Each(solve),
+        None => kfk::BlockSolver::Newton(opts),
+    };
     let blocks: Vec<Res<Vec<Result<kfk::FkSolution, String>>>> = py.detach(|| {
         (0..n.div_ceil(BLOCK))
             .into_par_iter()
@@ -355,17 +362,7 @@ pub fn fk<'py>(
                 }
                 // The binary's batch: the same blocks, bit for bit.
                 let mut out = Vec::with_capacity(parsed.len());
-                match &model {
-                    Some(m) => {
-                        let solve = |l: &[f64; 6], guess: &Isometry3<f64>| m.solve(l, guess, &opts);
-                        let each = kfk::BlockSolver::Each(&solve);
-                        kfk::solve_block(g, &first_guess, &parsed, each, &mut out);
-                    }
-                    None => {
-                        let newton = kfk::BlockSolver::Newton(opts);
-                        kfk::solve_block(g, &first_guess, &parsed, newton, &mut out);
-                    }
-                }
+                kfk::solve_block(g, &first_guess, &parsed, solver, &mut out);
                 Ok(out
                     .into_iter()
                     .map(|r| r.map_err(|e| e.to_string()))

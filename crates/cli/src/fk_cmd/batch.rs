@@ -1,21 +1,22 @@
 //! `stewart fk --batch FILE`: many solves, read once and streamed through a pipeline.
 //!
 //! One thread reads the input (a CSV table or a `.npy` array; `-` is standard input) once,
-//! cuts it into blocks of [`CHUNK`] data rows (one row with `--method all`) and hands them over a bounded queue to the
-//! workers (`--threads`, the machine's cores by default). A worker parses its block
-//! (`stewart_formats::batch`), solves its rows and formats their poses; the calling
-//! thread writes the blocks in the input's order. At most [`in_flight`] blocks exist at
-//! once and their buffers are reused, so memory stays bounded whatever the size of the
-//! input.
+//! cuts it into blocks of [`CHUNK`] data rows (one row with `--method all`) and hands them
+//! over a bounded queue to the workers (`--threads`, the machine's cores by default). A
+//! worker parses its block (`stewart_formats::batch`) straight into [`fk::BatchRow`]s,
+//! solves them and formats their poses; the calling thread writes the blocks in the
+//! input's order. At most [`in_flight`] blocks exist at once and their buffers are
+//! reused, so memory stays bounded whatever the size of the input.
 //!
 //! Warm start: each block is four warm-started sequences of [`fk::RUN`] consecutive rows
-//! (fewer in a short last block), solved side by side four rows at a time ([`fk::solve_block`], [`fk::newton4`]). A sequence's first
-//! row starts from its own guess columns, else from `--guess` (the home pose by default),
-//! exactly as the first row of the file; every later row from its guess columns, else
-//! from the extrapolation of the two solutions before it (when they are close), else
-//! from the solution of the row before it. A warm start that fails is retried once from
-//! the home pose, so one bad row cannot derail the rows after it. Blocks are cut by
-//! data-row count alone, so the results do not depend on the number of threads.
+//! (fewer in a short last block), solved side by side four rows at a time
+//! ([`fk::solve_block`], [`fk::newton4`]). A sequence's first row starts from its own
+//! guess columns, else from `--guess` (the home pose by default), exactly as the first
+//! row of the file; every later row from its guess columns, else from the extrapolation
+//! of the two solutions before it (when they are close), else from the solution of the
+//! row before it. A warm start that fails is retried once from the home pose, so one bad
+//! row cannot derail the rows after it. Blocks are cut by data-row count alone, so the
+//! results do not depend on the number of threads.
 //!
 //! `solve_ns_per_item` sums the solving loops of all blocks (parsing and formatting
 //! excluded) over the rows; `wall_ns_per_item` is the whole run over the rows.
@@ -362,10 +363,11 @@ impl Reader<'_> {
     }
 }
 
-/// One solved row: a pose (Newton, constraints) or every real mode (`all`).
-enum Solved {
-    One(fk::FkSolution),
-    All(Vec<assembly::AssemblyMode>),
+/// One solved row as it is formatted: a pose (Newton, constraints) or every real mode
+/// (`all`).
+enum Solved<'r> {
+    One(&'r fk::FkSolution),
+    All(&'r [assembly::AssemblyMode]),
 }
 
 fn record(p: &Isometry3<f64>, residual: f64, iterations: usize) -> PoseRecord {
@@ -385,19 +387,28 @@ struct Worker<'a> {
     format: Format,
     origin: &'a str,
     first_guess: Isometry3<f64>,
-    constraint: Option<fk::ConstraintFk>,
-    rows: Vec<(usize, Row)>,
-    /// The rows as [`fk::solve_block`] takes them, and its results.
+    /// How `--method newton` and `constraints` solve a block.
+    solver: fk::BlockSolver<'a>,
+    /// The block's rows, parsed straight into the form [`fk::solve_block`] takes.
     batch: Vec<fk::BatchRow>,
+    /// The text line of each row of `batch` (a text input only).
+    lines: Vec<usize>,
+    /// The poses of `batch` (`--method newton`, `constraints`).
     solutions: Vec<Result<fk::FkSolution, fk::FkError>>,
-    results: Vec<Result<Solved, String>>,
+    /// Every real assembly mode of each row of `batch` (`--method all`).
+    modes: Vec<Result<Vec<assembly::AssemblyMode>, String>>,
 }
 
 impl Worker<'_> {
-    /// Parses the block's rows into `self.rows`; the first bad row's error.
+    /// Parses the block's rows into `self.batch`; the first bad row's error.
     fn parse(&mut self, b: &Block) -> Option<CliError> {
-        self.rows.clear();
+        self.batch.clear();
+        self.lines.clear();
         let origin = self.origin;
+        let row = |r: Row| fk::BatchRow {
+            lengths: r.lengths,
+            guess: r.guess.map(pose::from_xyz_rpy_deg),
+        };
         match self.format {
             Format::Text => {
                 let body = b.data.strip_suffix(b"\n").unwrap_or(&b.data);
@@ -409,7 +420,8 @@ impl Worker<'_> {
                                     "{origin}: line {line}: {e}"
                                 )));
                             }
-                            self.rows.push((line, r));
+                            self.batch.push(row(r));
+                            self.lines.push(line);
                         }
                         Ok(_) => {}
                         Err(e) => return Some(CliError::input(format!("{origin}: {e}"))),
@@ -418,99 +430,85 @@ impl Worker<'_> {
             }
             Format::Npy { cols, .. } => {
                 for (k, bytes) in b.data.chunks_exact(8 * cols).enumerate() {
-                    let row = b.first_row + k;
+                    let at = b.first_row + k;
                     let r = match table::npy_row(bytes) {
                         Ok(r) => r,
-                        Err(e) => {
-                            return Some(CliError::input(format!("{origin}: row {row}: {e}")))
-                        }
+                        Err(e) => return Some(CliError::input(format!("{origin}: row {at}: {e}"))),
                     };
                     if let Err(e) = check_limits(self.g, &r.lengths) {
-                        return Some(CliError::input(format!("{origin}: row {row}: {e}")));
+                        return Some(CliError::input(format!("{origin}: row {at}: {e}")));
                     }
-                    self.rows.push((0, r));
+                    self.batch.push(row(r));
                 }
             }
         }
         None
     }
 
-    /// Solves `self.rows` into `self.results`: [`fk::solve_block`] (four warm-started
-    /// sequences), or every assembly mode of each row.
+    /// Solves `self.batch`: [`fk::solve_block`] (four warm-started sequences) into
+    /// `self.solutions`, or every assembly mode of each row into `self.modes`.
     fn solve(&mut self) {
-        self.results.clear();
-        if self.method == Method::All {
-            let o = assembly::AllOptions {
-                parallel: false,
-                ..Default::default()
-            };
-            for (_, row) in &self.rows {
-                let r = assembly::solve_all(self.g.base(), self.g.platform(), &row.lengths, &o)
-                    .map_err(|e| e.to_string())
-                    .and_then(|all| {
-                        if all.real.is_empty() {
-                            Err(format!(
-                                "no real assembly mode ({} finite solutions, {} paths failed)",
-                                all.finite_solutions, all.paths_failed
-                            ))
-                        } else {
-                            Ok(Solved::All(all.real))
-                        }
-                    });
-                self.results.push(r);
-            }
+        if self.method != Method::All {
+            fk::solve_block(
+                self.g,
+                &self.first_guess,
+                &self.batch,
+                self.solver,
+                &mut self.solutions,
+            );
             return;
         }
-        self.batch.clear();
-        self.batch
-            .extend(self.rows.iter().map(|(_, row)| fk::BatchRow {
-                lengths: row.lengths,
-                guess: row.guess.map(pose::from_xyz_rpy_deg),
-            }));
-        let opts = fk::NewtonOptions::default();
-        match &self.constraint {
-            Some(model) => {
-                let solve = |l: &[f64; 6], guess: &Isometry3<f64>| model.solve(l, guess, &opts);
-                let each = fk::BlockSolver::Each(&solve);
-                fk::solve_block(
-                    self.g,
-                    &self.first_guess,
-                    &self.batch,
-                    each,
-                    &mut self.solutions,
-                );
+        self.modes.clear();
+        let o = assembly::AllOptions {
+            parallel: false,
+            ..Default::default()
+        };
+        for row in &self.batch {
+            let r = assembly::solve_all(self.g.base(), self.g.platform(), &row.lengths, &o)
+                .map_err(|e| e.to_string())
+                .and_then(|all| {
+                    if all.real.is_empty() {
+                        Err(format!(
+                            "no real assembly mode ({} finite solutions, {} paths failed)",
+                            all.finite_solutions, all.paths_failed
+                        ))
+                    } else {
+                        Ok(all.real)
+                    }
+                });
+            self.modes.push(r);
+        }
+    }
+
+    /// Row `k`'s result, its error as a message.
+    fn result(&self, k: usize) -> Result<Solved<'_>, &dyn std::fmt::Display> {
+        if self.method == Method::All {
+            match &self.modes[k] {
+                Ok(modes) => Ok(Solved::All(modes)),
+                Err(e) => Err(e),
             }
-            None => {
-                let newton = fk::BlockSolver::Newton(opts);
-                fk::solve_block(
-                    self.g,
-                    &self.first_guess,
-                    &self.batch,
-                    newton,
-                    &mut self.solutions,
-                );
+        } else {
+            match &self.solutions[k] {
+                Ok(s) => Ok(Solved::One(s)),
+                Err(e) => Err(e),
             }
         }
-        self.results.extend(
-            self.solutions
-                .drain(..)
-                .map(|r| r.map(Solved::One).map_err(|e| e.to_string())),
-        );
     }
 
     /// Formats the results into the block's output.
     fn format(&self, b: &mut Block) {
         let text = matches!(self.format, Format::Text);
-        for (k, ((line, _), r)) in self.rows.iter().zip(&self.results).enumerate() {
+        for k in 0..self.batch.len() {
             let row = b.first_row + k;
+            let r = self.result(k);
             match r {
                 Ok(_) => b.solved += 1,
                 Err(e) => {
                     if b.failures.len() < LISTED_FAILURES {
                         b.failures.push(BatchFailure {
-                            line: text.then_some(*line),
+                            line: text.then(|| self.lines[k]),
                             row,
-                            error: e.clone(),
+                            error: e.to_string(),
                         });
                     }
                 }
@@ -568,7 +566,7 @@ impl Worker<'_> {
         self.solve();
         b.solve_ns = start.elapsed().as_nanos();
         self.format(b);
-        b.rows = self.rows.len();
+        b.rows = self.batch.len();
         if error.is_some() {
             b.error = error;
         }
@@ -868,20 +866,29 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
         s.spawn(move || reader.run(format));
         for _ in 0..workers {
             let (work, done) = (work_rx.clone(), done_tx.clone());
-            let mut w = Worker {
-                g,
-                method: args.method,
-                out: kind,
-                format,
-                origin: &origin,
-                first_guess,
-                constraint: constraint.clone(),
-                rows: Vec::with_capacity(chunk),
-                batch: Vec::with_capacity(chunk),
-                solutions: Vec::with_capacity(chunk),
-                results: Vec::with_capacity(chunk),
-            };
+            let (origin, constraint) = (&origin, &constraint);
             s.spawn(move || {
+                let opts = fk::NewtonOptions::default();
+                let each = constraint
+                    .as_ref()
+                    .map(|m| move |l: &[f64; 6], guess: &Isometry3<f64>| m.solve(l, guess, &opts));
+                let solver = match &each {
+                    Some(solve) => fk::BlockSolver::Each(solve),
+                    None => fk::BlockSolver::Newton(opts),
+                };
+                let mut w = Worker {
+                    g,
+                    method: args.method,
+                    out: kind,
+                    format,
+                    origin,
+                    first_guess,
+                    solver,
+                    batch: Vec::with_capacity(chunk),
+                    lines: Vec::with_capacity(chunk),
+                    solutions: Vec::with_capacity(chunk),
+                    modes: Vec::new(),
+                };
                 for mut b in work.iter() {
                     w.run(&mut b);
                     if done.send(b).is_err() {

@@ -14,8 +14,10 @@ pub struct BatchRow {
     pub guess: Option<Isometry3<f64>>,
 }
 
-/// A solve of one row from a guess: `(lengths, guess) → solution`.
-pub type RowSolve<'a> = dyn Fn(&[f64; 6], &Isometry3<f64>) -> Result<FkSolution, FkError> + 'a;
+/// A solve of one row from a guess: `(lengths, guess) → solution`; `Sync`, so that one
+/// [`BlockSolver`] serves the blocks of every thread.
+pub type RowSolve<'a> =
+    dyn Fn(&[f64; 6], &Isometry3<f64>) -> Result<FkSolution, FkError> + Sync + 'a;
 
 /// How the rows of a block are solved.
 #[derive(Clone, Copy)]
