@@ -699,6 +699,31 @@ mod tests {
     }
 
     #[test]
+    fn a_full_step_the_line_search_would_shorten_leaves_the_kernel() {
+        // A pose of the workspace and guesses 0.4 m and 0.5 m beside it: `newton`'s first
+        // full step is mostly a translation (its rotation well under the series' bound)
+        // and raises the residual, so `newton` halves it; the kernel, which takes full
+        // steps only, must hand the lane over rather than go on from the worse point.
+        let g = builtin_cpr();
+        let truth = Isometry3::from_parts(
+            Translation3::new(-0.04301816788888117, 0.04939449850791086, 0.471962002738802),
+            UnitQuaternion::new_normalize(Quaternion::new(
+                0.9999164615468504,
+                0.006117072699084939,
+                0.001584917084842332,
+                -0.01127561027414984,
+            )),
+        );
+        let lengths = leg_lengths(&g, &truth);
+        let guesses = [
+            Isometry3::translation(0.0, 0.4, 0.0) * truth,
+            Isometry3::translation(0.5, 0.0, 0.0) * truth,
+        ];
+        let rows: Vec<_> = guesses.iter().map(|p| (lengths, *p)).collect();
+        assert_eq!(check_on(&g, &rows, 0), 0);
+    }
+
+    #[test]
     fn invalid_rows_get_newtons_errors_beside_valid_ones() {
         let mut rows = rows(13, 8, 1e-3);
         rows[1].0[3] = -0.1;
