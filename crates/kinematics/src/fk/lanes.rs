@@ -428,10 +428,11 @@ pub fn newton4(
 /// [`newton4_lanes`] compiled with 256-bit vector instructions. The roundings are those
 /// of the portable build: Rust never fuses a product with a sum on its own, and every
 /// lane operation is the IEEE one (enabling fused multiply–add here would not change
-/// that, but writing `mul_add` would).
+/// that, but writing `mul_add` would). A safe function: only its callers without AVX
+/// enabled must vouch for the processor.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-unsafe fn newton4_avx(
+fn newton4_avx(
     g: &Geometry,
     rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
     opts: &NewtonOptions,
