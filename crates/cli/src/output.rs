@@ -229,14 +229,34 @@ pub struct AtomicFile {
 /// Bytes after which the written part of a file is handed to the disk without waiting.
 const WRITEBACK_BYTES: u64 = 4 << 20;
 
-/// The temporary file under [`AtomicFile`]'s buffer. Every [`WRITEBACK_BYTES`] it starts
-/// the disk writing what it holds so far (`sync_file_range(SYNC_FILE_RANGE_WRITE)` on
-/// Linux, which does not wait), so that the sync before the rename finds little left to
-/// do: for a large output the writing then overlaps the computing instead of following it.
+/// Bytes after which a thread of the file's own makes what is written so far durable
+/// (`fdatasync`) while the writing goes on.
+const DURABLE_BYTES: u64 = 32 << 20;
+
+/// The temporary file under [`AtomicFile`]'s buffer.
+///
+/// Every [`WRITEBACK_BYTES`] it starts the disk writing what it holds so far
+/// (`sync_file_range(SYNC_FILE_RANGE_WRITE)` on Linux, which does not wait), and every
+/// [`DURABLE_BYTES`] it asks its [`Syncer`] to make the file durable so far: a disk
+/// whose own cache must be emptied at each sync (the virtual disks of cloud machines) then
+/// does that work while the file is being computed, not all of it in the sync before the
+/// rename. For a large output the writing overlaps the computing instead of following it.
 struct Writeback {
     file: tempfile::NamedTempFile,
     written: u64,
     started: u64,
+    /// `written` at the last request for a sync.
+    synced: u64,
+    /// Started at the first [`DURABLE_BYTES`]: small files never have one.
+    syncer: Option<Syncer>,
+}
+
+/// A thread that syncs the file's data (`File::sync_data`, on its own descriptor of the
+/// same open file) each time it is woken; it ends at the first error, which the commit
+/// reports.
+struct Syncer {
+    wake: std::sync::mpsc::SyncSender<()>,
+    thread: std::thread::JoinHandle<std::io::Result<()>>,
 }
 
 impl Writeback {
@@ -257,6 +277,48 @@ impl Writeback {
         }
         self.started = self.written;
     }
+
+    /// Wakes the syncer (started on the first call). A request while a sync is still
+    /// waiting to start is dropped: that sync will cover these bytes too.
+    fn request_sync(&mut self) {
+        self.synced = self.written;
+        if self.syncer.is_none() {
+            // Without a second descriptor or a thread the final sync does all of the work.
+            let Ok(file) = self.file.as_file().try_clone() else {
+                return;
+            };
+            let (wake, woken) = std::sync::mpsc::sync_channel::<()>(1);
+            let spawned = std::thread::Builder::new()
+                .name("sync".into())
+                .spawn(move || {
+                    for () in woken {
+                        file.sync_data()?;
+                    }
+                    Ok(())
+                });
+            let Ok(thread) = spawned else {
+                return;
+            };
+            self.syncer = Some(Syncer { wake, thread });
+        }
+        if let Some(s) = &self.syncer {
+            // Full: a sync is pending; disconnected: the thread ended on an error, which
+            // `finish` reports.
+            let _ = s.wake.try_send(());
+        }
+    }
+
+    /// Stops the syncer (after the sync it is doing) and returns the file, or the error
+    /// of any of its syncs.
+    fn finish(mut self) -> std::io::Result<tempfile::NamedTempFile> {
+        if let Some(Syncer { wake, thread }) = self.syncer.take() {
+            drop(wake);
+            thread
+                .join()
+                .map_err(|_| std::io::Error::other("the thread syncing the file panicked"))??;
+        }
+        Ok(self.file)
+    }
 }
 
 impl Write for Writeback {
@@ -265,6 +327,9 @@ impl Write for Writeback {
         self.written += n as u64;
         if self.written - self.started >= WRITEBACK_BYTES {
             self.start_writeback();
+        }
+        if self.written - self.synced >= DURABLE_BYTES {
+            self.request_sync();
         }
         Ok(n)
     }
@@ -315,6 +380,8 @@ impl AtomicFile {
                     file: tmp,
                     written: 0,
                     started: 0,
+                    synced: 0,
+                    syncer: None,
                 },
             )),
         })
@@ -336,7 +403,7 @@ impl AtomicFile {
         let tmp = w
             .into_inner()
             .map_err(|e| e.into_error())
-            .map(|w| w.file)
+            .and_then(Writeback::finish)
             .and_then(|t| t.as_file().sync_all().map(|()| t))
             .map_err(|e| self.error(e))?;
         // The rename happens under the registry's lock: a signal's clean-up either runs
@@ -428,6 +495,28 @@ mod tests {
         assert!(!path.exists(), "not in place before the commit");
         f.commit().unwrap();
         assert!(fs::read(&path).unwrap() == data, "the bytes, in order");
+        assert_eq!(names_in(dir.path()), ["out.bin"]);
+    }
+
+    #[test]
+    fn a_file_past_the_sync_step_is_synced_while_written_and_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let data = pattern(2 * DURABLE_BYTES as usize + 4321);
+        let started = |f: &AtomicFile| f.writer.as_ref().unwrap().get_ref().syncer.is_some();
+        let path = dir.path().join("out.bin");
+        let mut f = AtomicFile::create(&path).unwrap();
+        let (head, tail) = data.split_at(DURABLE_BYTES as usize - 1);
+        f.writer().write_all(head).unwrap();
+        assert!(!started(&f), "no thread below the step");
+        f.writer().write_all(tail).unwrap();
+        assert!(started(&f), "a thread past the step");
+        f.commit().unwrap();
+        assert!(fs::read(&path).unwrap() == data, "the bytes, in order");
+        // Dropped with its thread running, the file leaves nothing behind.
+        let mut f = AtomicFile::create(&dir.path().join("dropped.bin")).unwrap();
+        f.writer().write_all(&data).unwrap();
+        assert!(started(&f));
+        drop(f);
         assert_eq!(names_in(dir.path()), ["out.bin"]);
     }
 
