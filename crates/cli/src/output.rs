@@ -231,7 +231,7 @@ const WRITEBACK_BYTES: u64 = 4 << 20;
 
 /// Bytes after which a thread of the file's own makes what is written so far durable
 /// (`fdatasync`) while the writing goes on.
-const DURABLE_BYTES: u64 = 32 << 20;
+const DURABLE_BYTES: u64 = 8 << 20;
 
 /// The temporary file under [`AtomicFile`]'s buffer.
 ///
