@@ -230,14 +230,14 @@ pub struct AtomicFile {
 const WRITEBACK_BYTES: u64 = 4 << 20;
 
 /// Bytes after which a thread of the file's own makes what is written so far durable
-/// (`fdatasync`) while the writing goes on.
+/// (`fdatasync`) while the writing goes on (on Linux).
 const DURABLE_BYTES: u64 = 8 << 20;
 
 /// The temporary file under [`AtomicFile`]'s buffer.
 ///
 /// Every [`WRITEBACK_BYTES`] it starts the disk writing what it holds so far
-/// (`sync_file_range(SYNC_FILE_RANGE_WRITE)` on Linux, which does not wait), and every
-/// [`DURABLE_BYTES`] it asks its [`Syncer`] to make the file durable so far: a disk
+/// (`sync_file_range(SYNC_FILE_RANGE_WRITE)` on Linux, which does not wait), and on Linux
+/// every [`DURABLE_BYTES`] it asks its [`Syncer`] to make the file durable so far: a disk
 /// whose own cache must be emptied at each sync (the virtual disks of cloud machines) then
 /// does that work while the file is being computed, not all of it in the sync before the
 /// rename. For a large output the writing overlaps the computing instead of following it.
@@ -252,8 +252,12 @@ struct Writeback {
 }
 
 /// A thread that syncs the file's data (`File::sync_data`, on its own descriptor of the
-/// same open file) each time it is woken; it ends at the first error, which the commit
-/// reports.
+/// same open file) each time it is woken; it ends at the first error, which the next
+/// write or the commit reports. The two descriptors share one open file, whose sync
+/// error is reported once: an error the thread saw would not be seen again by the final
+/// sync, so every path to the rename goes through [`Writeback::finish`]. A file dropped
+/// uncommitted does not wait for its thread, which ends after at most the sync it is
+/// doing and one more, on the removed file.
 struct Syncer {
     wake: std::sync::mpsc::SyncSender<()>,
     thread: std::thread::JoinHandle<std::io::Result<()>>,
@@ -279,13 +283,14 @@ impl Writeback {
     }
 
     /// Wakes the syncer (started on the first call). A request while a sync is still
-    /// waiting to start is dropped: that sync will cover these bytes too.
-    fn request_sync(&mut self) {
+    /// waiting to start is dropped: that sync will cover these bytes too. The error of
+    /// a sync that failed, once the thread has ended on it.
+    fn request_sync(&mut self) -> std::io::Result<()> {
         self.synced = self.written;
         if self.syncer.is_none() {
             // Without a second descriptor or a thread the final sync does all of the work.
             let Ok(file) = self.file.as_file().try_clone() else {
-                return;
+                return Ok(());
             };
             let (wake, woken) = std::sync::mpsc::sync_channel::<()>(1);
             let spawned = std::thread::Builder::new()
@@ -297,26 +302,37 @@ impl Writeback {
                     Ok(())
                 });
             let Ok(thread) = spawned else {
-                return;
+                return Ok(());
             };
             self.syncer = Some(Syncer { wake, thread });
         }
-        if let Some(s) = &self.syncer {
-            // Full: a sync is pending; disconnected: the thread ended on an error, which
-            // `finish` reports.
-            let _ = s.wake.try_send(());
+        let Some(s) = &self.syncer else {
+            return Ok(());
+        };
+        match s.wake.try_send(()) {
+            // Full: a sync is pending and will cover these bytes.
+            Ok(()) | Err(std::sync::mpsc::TrySendError::Full(())) => Ok(()),
+            // The thread ended on an error: report it now rather than at the commit.
+            Err(std::sync::mpsc::TrySendError::Disconnected(())) => self.stop_syncer(),
         }
+    }
+
+    /// Stops the syncer, if any, after the sync it is doing; the error of any of its
+    /// syncs.
+    fn stop_syncer(&mut self) -> std::io::Result<()> {
+        let Some(Syncer { wake, thread }) = self.syncer.take() else {
+            return Ok(());
+        };
+        drop(wake);
+        thread
+            .join()
+            .map_err(|_| std::io::Error::other("the thread syncing the file panicked"))?
     }
 
     /// Stops the syncer (after the sync it is doing) and returns the file, or the error
     /// of any of its syncs.
     fn finish(mut self) -> std::io::Result<tempfile::NamedTempFile> {
-        if let Some(Syncer { wake, thread }) = self.syncer.take() {
-            drop(wake);
-            thread
-                .join()
-                .map_err(|_| std::io::Error::other("the thread syncing the file panicked"))??;
-        }
+        self.stop_syncer()?;
         Ok(self.file)
     }
 }
@@ -328,8 +344,10 @@ impl Write for Writeback {
         if self.written - self.started >= WRITEBACK_BYTES {
             self.start_writeback();
         }
-        if self.written - self.synced >= DURABLE_BYTES {
-            self.request_sync();
+        // Linux only: elsewhere a data sync may be a full flush of the device (macOS's
+        // `F_FULLFSYNC`), too dear to repeat every few megabytes.
+        if cfg!(target_os = "linux") && self.written - self.synced >= DURABLE_BYTES {
+            self.request_sync()?;
         }
         Ok(n)
     }
@@ -499,7 +517,7 @@ mod tests {
     }
 
     #[test]
-    fn a_file_past_the_sync_step_is_synced_while_written_and_whole() {
+    fn a_file_past_the_sync_step_starts_its_sync_thread_and_is_whole() {
         let dir = tempfile::tempdir().unwrap();
         let data = pattern(2 * DURABLE_BYTES as usize + 4321);
         let started = |f: &AtomicFile| f.writer.as_ref().unwrap().get_ref().syncer.is_some();
@@ -509,13 +527,17 @@ mod tests {
         f.writer().write_all(head).unwrap();
         assert!(!started(&f), "no thread below the step");
         f.writer().write_all(tail).unwrap();
-        assert!(started(&f), "a thread past the step");
+        assert_eq!(
+            started(&f),
+            cfg!(target_os = "linux"),
+            "a thread past the step"
+        );
         f.commit().unwrap();
         assert!(fs::read(&path).unwrap() == data, "the bytes, in order");
         // Dropped with its thread running, the file leaves nothing behind.
         let mut f = AtomicFile::create(&dir.path().join("dropped.bin")).unwrap();
         f.writer().write_all(&data).unwrap();
-        assert!(started(&f));
+        assert_eq!(started(&f), cfg!(target_os = "linux"));
         drop(f);
         assert_eq!(names_in(dir.path()), ["out.bin"]);
     }
