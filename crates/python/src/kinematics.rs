@@ -421,16 +421,7 @@ pub fn fk_all<'py>(
             .map(|l| {
                 assembly::solve_all(g.base(), g.platform(), l, &o)
                     .map_err(|e| e.to_string())
-                    .and_then(|all| {
-                        if all.real.is_empty() {
-                            Err(format!(
-                                "no real assembly mode ({} finite solutions, {} paths failed)",
-                                all.finite_solutions, all.paths_failed
-                            ))
-                        } else {
-                            Ok(all)
-                        }
-                    })
+                    .and_then(|all| all.require_real().map_err(|e| e.to_string()))
             })
             .collect()
     });

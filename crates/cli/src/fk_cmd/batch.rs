@@ -466,16 +466,8 @@ impl Worker<'_> {
         for row in &self.batch {
             let r = assembly::solve_all(self.g.base(), self.g.platform(), &row.lengths, &o)
                 .map_err(|e| e.to_string())
-                .and_then(|all| {
-                    if all.real.is_empty() {
-                        Err(format!(
-                            "no real assembly mode ({} finite solutions, {} paths failed)",
-                            all.finite_solutions, all.paths_failed
-                        ))
-                    } else {
-                        Ok(all.real)
-                    }
-                });
+                .and_then(|all| all.require_real().map_err(|e| e.to_string()))
+                .map(|all| all.real);
             self.modes.push(r);
         }
     }

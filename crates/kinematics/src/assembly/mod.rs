@@ -115,5 +115,5 @@ pub use error::AssemblyError;
 pub use gamma::gamma;
 pub use options::AllOptions;
 pub use scaling::target_params;
-pub use solution::{AllSolutions, AssemblyMode, ComplexSolution};
+pub use solution::{AllSolutions, AssemblyMode, ComplexSolution, NoRealMode};
 pub use solve::solve_all;

@@ -81,3 +81,42 @@ pub struct AllSolutions {
     /// Homotopy runs made, each with its own `γ`.
     pub attempts: usize,
 }
+
+/// An instance whose solutions are all complex: the lengths do not assemble.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("no real assembly mode ({finite_solutions} finite solutions, {paths_failed} paths failed)")]
+pub struct NoRealMode {
+    /// [`AllSolutions::finite_solutions`].
+    pub finite_solutions: usize,
+    /// [`AllSolutions::paths_failed`].
+    pub paths_failed: usize,
+}
+
+impl AllSolutions {
+    /// `self` when it has a real assembly mode, else why not: the failure of a row in
+    /// the batches (`stewart fk --batch --method all`, Python's `fk_all`).
+    ///
+    /// ```
+    /// use stewart_kinematics::assembly::AllSolutions;
+    /// let none = AllSolutions {
+    ///     real: Vec::new(),
+    ///     complex: Vec::new(),
+    ///     finite_solutions: 40,
+    ///     paths_failed: 0,
+    ///     paths_diverged: 0,
+    ///     attempts: 1,
+    /// };
+    /// let e = none.require_real().unwrap_err();
+    /// assert_eq!(e.to_string(), "no real assembly mode (40 finite solutions, 0 paths failed)");
+    /// ```
+    pub fn require_real(self) -> Result<Self, NoRealMode> {
+        if self.real.is_empty() {
+            Err(NoRealMode {
+                finite_solutions: self.finite_solutions,
+                paths_failed: self.paths_failed,
+            })
+        } else {
+            Ok(self)
+        }
+    }
+}
