@@ -392,7 +392,9 @@ fn results_do_not_depend_on_the_threads() {
 /// (`fk::WarmStart`), which changes the rows it predicts in their last bits:
 ///
 /// * the rows solved without a prediction (the first two, those with guess columns) are
-///   the recorded ones bit for bit, so the numbers are written as precisely as before;
+///   the recorded ones bit for bit, so the numbers are written as precisely as before,
+///   except for roll, pitch and yaw, whose formula changed in their last bits (they are
+///   those of the recorded rotation bit for bit, and its recorded angles to 1e-12°);
 /// * every row fails or succeeds as recorded, and each pose agrees with the recorded one
 ///   and with an independent cold `fk::newton` solve of its lengths (from the home pose)
 ///   to 1e-10 m in position and 1e-10 rad in rotation; its residual is at most 1e-12 m
@@ -425,8 +427,37 @@ fn output_agrees_with_the_recorded_output_and_with_cold_solves() {
         assert_eq!(x.len(), y.len(), "row {k}");
         assert_eq!(x[12], y[12], "row {k}: the status");
         if k < 2 || *has_guess {
-            for (u, v) in x.iter().zip(y) {
-                assert!(same_bits(*u, *v), "row {k}: {u:e} vs {v:e}");
+            // Position, quaternion, residual, iterations, status: bit for bit.
+            for (c, (u, v)) in x.iter().zip(y).enumerate() {
+                if !(3..6).contains(&c) {
+                    assert!(same_bits(*u, *v), "row {k}, column {c}: {u:e} vs {v:e}");
+                }
+            }
+            // Roll, pitch, yaw: the recording's came from nalgebra's `euler_angles`, which
+            // divides each atan2's arguments by cos(pitch); `pose::to_xyz_rpy_deg` no
+            // longer does. The angles are bit for bit those of the recorded pose (its
+            // quaternion taken as written, no renormalization), and its recorded angles
+            // to rounding.
+            let recorded = stewart_kinematics::Isometry3::from_parts(
+                stewart_kinematics::Vector3::new(x[0], x[1], x[2]).into(),
+                stewart_kinematics::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+                    x[6], x[7], x[8], x[9],
+                )),
+            );
+            let angles = stewart_kinematics::pose::to_xyz_rpy_deg(&recorded);
+            for c in 3..6 {
+                assert!(
+                    same_bits(angles[c], y[c]),
+                    "row {k}, column {c}: {} vs {:e}",
+                    angles[c],
+                    y[c]
+                );
+                assert!(
+                    (x[c] - y[c]).abs() <= 1e-12,
+                    "row {k}, column {c}: {:e} vs {:e}",
+                    x[c],
+                    y[c]
+                );
             }
             exact += 1;
             guessed += usize::from(*has_guess);

@@ -647,22 +647,23 @@ pub fn write_pose_csv(out: &mut Vec<u8>, pose: Option<&PoseRecord>) {
 /// Appends one `.npy` row of [`POSE_COLUMNS`]: 13 little-endian float64 (`None`: NaN
 /// and status 0).
 pub fn write_pose_npy(out: &mut Vec<u8>, pose: Option<&PoseRecord>) {
+    let mut cells = [f64::NAN; 13];
     match pose {
         Some(p) => {
-            for x in p.xyz_rpy_deg.iter().chain(&p.quaternion) {
-                out.extend_from_slice(&x.to_le_bytes());
-            }
-            out.extend_from_slice(&p.residual_m.to_le_bytes());
-            out.extend_from_slice(&(p.iterations as f64).to_le_bytes());
-            out.extend_from_slice(&1.0f64.to_le_bytes());
+            cells[..6].copy_from_slice(&p.xyz_rpy_deg);
+            cells[6..10].copy_from_slice(&p.quaternion);
+            cells[10] = p.residual_m;
+            cells[11] = p.iterations as f64;
+            cells[12] = 1.0;
         }
-        None => {
-            for _ in 0..12 {
-                out.extend_from_slice(&f64::NAN.to_le_bytes());
-            }
-            out.extend_from_slice(&0.0f64.to_le_bytes());
-        }
+        None => cells[12] = 0.0,
     }
+    // One append of the whole row rather than thirteen of eight bytes.
+    let mut bytes = [0u8; 8 * 13];
+    for (b, x) in bytes.chunks_exact_mut(8).zip(cells) {
+        b.copy_from_slice(&x.to_le_bytes());
+    }
+    out.extend_from_slice(&bytes);
 }
 
 #[cfg(test)]

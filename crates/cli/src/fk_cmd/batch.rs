@@ -85,7 +85,8 @@ impl Block {
         self.first_line = first_line;
         self.first_row = first_row;
         self.rows = 0;
-        self.data.clear();
+        // `data` is left for the reader: the text reader appends to an emptied one, the
+        // `.npy` reader reads over it (its bytes zeroed only the first time).
         self.out.clear();
         self.out_rows = 0;
         self.solved = 0;
@@ -245,6 +246,7 @@ impl Reader<'_> {
         let Some(mut b) = self.block(1, 0) else {
             return;
         };
+        b.data.clear();
         loop {
             let start = b.data.len();
             let read = (&mut self.src.input)
@@ -307,6 +309,7 @@ impl Reader<'_> {
                     return;
                 };
                 b = next;
+                b.data.clear();
             }
         }
         self.send(b);
