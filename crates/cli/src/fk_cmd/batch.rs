@@ -130,7 +130,7 @@ enum OutKind {
 /// The reader's side: where the input comes from and how it is named in messages.
 struct Source {
     origin: String,
-    input: Box<dyn BufRead + Send>,
+    input: std::io::BufReader<Box<dyn Read + Send>>,
 }
 
 fn open(path: &Path) -> CliResult<Source> {
@@ -153,12 +153,12 @@ fn open(path: &Path) -> CliResult<Source> {
     };
     Ok(Source {
         origin,
-        input: Box::new(std::io::BufReader::with_capacity(1 << 18, inner)),
+        input: std::io::BufReader::with_capacity(1 << 18, inner),
     })
 }
 
 /// Reads until `buf` is full or the input ends; the bytes read.
-fn read_full(r: &mut dyn BufRead, buf: &mut [u8]) -> std::io::Result<usize> {
+fn read_full(r: &mut dyn Read, buf: &mut [u8]) -> std::io::Result<usize> {
     let mut n = 0;
     while n < buf.len() {
         match r.read(&mut buf[n..]) {
@@ -180,7 +180,7 @@ fn sniff(src: &mut Source) -> CliResult<Format> {
         return Ok(Format::Text);
     }
     let mut first = [0u8; 12];
-    let n = read_full(&mut *src.input, &mut first).map_err(read_err)?;
+    let n = read_full(&mut src.input, &mut first).map_err(read_err)?;
     if n < 10 || &first[..6] != table::NPY_MAGIC {
         return Err(CliError::input(format!(
             "{origin}: neither a CSV table (line 1 starts with byte 0x93) nor a .npy file"
@@ -195,7 +195,7 @@ fn sniff(src: &mut Source) -> CliResult<Format> {
     }
     let mut pre = first[..n].to_vec();
     pre.resize(need, 0);
-    let got = read_full(&mut *src.input, &mut pre[n..]).map_err(read_err)?;
+    let got = read_full(&mut src.input, &mut pre[n..]).map_err(read_err)?;
     pre.truncate(n + got);
     let layout = table::parse_npy_header(&pre)
         .map_err(|e| CliError::input(format!("{origin}: .npy header: {e}")))?;
@@ -317,6 +317,14 @@ impl Reader<'_> {
 
     fn npy(&mut self, rows: usize, cols: usize) {
         let width = 8 * cols;
+        // The bytes the header left in the buffer, then the input itself: blocks are read
+        // straight into their buffers, not copied through the reader's.
+        let reader = std::mem::replace(
+            &mut self.src.input,
+            std::io::BufReader::new(Box::new(std::io::empty())),
+        );
+        let held = reader.buffer().to_vec();
+        let mut input = std::io::Cursor::new(held).chain(reader.into_inner());
         let mut row = 0usize;
         loop {
             let Some(mut b) = self.block(0, row) else {
@@ -324,7 +332,7 @@ impl Reader<'_> {
             };
             let n = self.chunk.min(rows - row);
             b.data.resize(n * width, 0);
-            let got = match read_full(&mut *self.src.input, &mut b.data) {
+            let got = match read_full(&mut input, &mut b.data) {
                 Ok(got) => got,
                 Err(e) => {
                     b.data.clear();
@@ -346,7 +354,7 @@ impl Reader<'_> {
             }
             if row == rows {
                 let mut probe = [0u8; 1];
-                match read_full(&mut *self.src.input, &mut probe) {
+                match read_full(&mut input, &mut probe) {
                     Ok(0) => {}
                     Ok(_) => {
                         b.error = Some(CliError::input(format!(

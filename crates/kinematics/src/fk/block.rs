@@ -69,7 +69,9 @@ pub fn solve_block(
     solver: BlockSolver,
     out: &mut Vec<Result<FkSolution, FkError>>,
 ) {
-    out.clear();
+    // Every row's result is written below, so rows left from an earlier call are only
+    // overwritten (not cleared and refilled first: 80 bytes a row).
+    out.truncate(rows.len());
     out.resize(rows.len(), Err(FkError::InvalidGuess));
     // One start cloned: `WarmStart::new` finds the home pose by bisection.
     let start = WarmStart::new(g, *first_guess);
@@ -192,6 +194,36 @@ mod tests {
         }
         assert!(out[300].is_err() && out[301].is_err());
         assert_eq!(out.iter().filter(|r| r.is_err()).count(), 2);
+        // Into a vector that holds another block's results (longer, and shorter), every
+        // row is this block's.
+        let first = out.clone();
+        let other: Vec<BatchRow> = rows.iter().rev().cloned().collect();
+        for n in [rows.len(), 700, 5] {
+            let mut reused = Vec::new();
+            solve_block(
+                &g,
+                &g.home_pose(),
+                &other[..n],
+                BlockSolver::Newton(opts),
+                &mut reused,
+            );
+            solve_block(
+                &g,
+                &g.home_pose(),
+                &rows,
+                BlockSolver::Newton(opts),
+                &mut reused,
+            );
+            assert_eq!(format!("{reused:?}"), format!("{first:?}"), "{n}");
+            solve_block(
+                &g,
+                &g.home_pose(),
+                &rows[..300],
+                BlockSolver::Newton(opts),
+                &mut reused,
+            );
+            assert_eq!(format!("{reused:?}"), format!("{:?}", &first[..300]), "{n}");
+        }
     }
 
     #[test]
