@@ -68,6 +68,8 @@ struct Block {
     /// Data rows in `data` (text: counted by the reader; npy: whole rows).
     rows: usize,
     data: Vec<u8>,
+    /// Text: where each line of `data` ends (just past its `\n`), as the reader found it.
+    ends: Vec<usize>,
     out: Vec<u8>,
     /// Rows written to `out` (with `--method all`, one per mode and per failed row).
     out_rows: usize,
@@ -87,6 +89,7 @@ impl Block {
         self.rows = 0;
         // `data` is left for the reader: the text reader appends to an emptied one, the
         // `.npy` reader reads over it (its bytes zeroed only the first time).
+        self.ends.clear();
         self.out.clear();
         self.out_rows = 0;
         self.solved = 0;
@@ -287,6 +290,7 @@ impl Reader<'_> {
                 body
             };
             if table::is_skipped(body) {
+                b.ends.push(b.data.len());
                 continue;
             }
             if !content_seen {
@@ -296,9 +300,11 @@ impl Reader<'_> {
                     // of lines.
                     b.data.truncate(start);
                     b.data.push(b'\n');
+                    b.ends.push(b.data.len());
                     continue;
                 }
             }
+            b.ends.push(b.data.len());
             b.rows += 1;
             row += 1;
             if b.rows == self.chunk {
@@ -422,8 +428,11 @@ impl Worker<'_> {
         };
         match self.format {
             Format::Text => {
-                let body = b.data.strip_suffix(b"\n").unwrap_or(&b.data);
-                for (line, l) in (b.first_line..).zip(body.split(|&c| c == b'\n')) {
+                // Each line without its `\n`, where the reader found it (not scanned for
+                // again).
+                let starts = std::iter::once(0).chain(b.ends.iter().copied());
+                let lines = starts.zip(&b.ends).map(|(a, &e)| &b.data[a..e - 1]);
+                for (line, l) in (b.first_line..).zip(lines) {
                     match table::parse_line(l, line, true) {
                         Ok(Line::Row(r)) => {
                             if let Err(e) = check_limits(self.g, &r.lengths) {
