@@ -1,12 +1,13 @@
 //! `stewart fk --batch FILE`: many solves, read once and streamed through a pipeline.
 //!
 //! One thread reads the input (a CSV table or a `.npy` array; `-` is standard input) once,
-//! cuts it into blocks of [`CHUNK`] data rows (one row with `--method all`) and hands them
-//! over a bounded queue to the workers (`--threads`, the machine's cores by default). A
-//! worker parses its block (`stewart_formats::batch`) straight into [`fk::BatchRow`]s,
-//! solves them and formats their poses; the calling thread writes the blocks in the
-//! input's order. At most [`in_flight`] blocks exist at once and their buffers are
-//! reused, so memory stays bounded whatever the size of the input.
+//! cuts it into blocks of [`CHUNK`] data rows (one row with `--method all`; a text block
+//! carries where each of its lines ends, a `.npy` block is read straight into its buffer)
+//! and hands them over a bounded queue to the workers (`--threads`, the machine's cores
+//! by default). A worker parses its block (`stewart_formats::batch`) straight into
+//! [`fk::BatchRow`]s, solves them and formats their poses; the calling thread writes the
+//! blocks in the input's order. At most [`in_flight`] blocks exist at once and their
+//! buffers are reused, so memory stays bounded whatever the size of the input.
 //!
 //! Warm start: each block is four warm-started sequences of [`fk::RUN`] consecutive rows
 //! (fewer in a short last block), solved side by side four rows at a time
