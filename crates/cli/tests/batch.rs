@@ -393,8 +393,8 @@ fn results_do_not_depend_on_the_threads() {
 ///
 /// * the rows solved without a prediction (the first two, those with guess columns) are
 ///   the recorded ones bit for bit, so the numbers are written as precisely as before,
-///   except for roll, pitch and yaw, whose formula changed in their last bits (they are
-///   those of the recorded rotation bit for bit, and its recorded angles to 1e-12°);
+///   except for roll and yaw, whose formula changed in their last bits (they are those
+///   of the recorded rotation bit for bit, and its recorded angles to 1e-12°);
 /// * every row fails or succeeds as recorded, and each pose agrees with the recorded one
 ///   and with an independent cold `fk::newton` solve of its lengths (from the home pose)
 ///   to 1e-10 m in position and 1e-10 rad in rotation; its residual is at most 1e-12 m
@@ -427,17 +427,17 @@ fn output_agrees_with_the_recorded_output_and_with_cold_solves() {
         assert_eq!(x.len(), y.len(), "row {k}");
         assert_eq!(x[12], y[12], "row {k}: the status");
         if k < 2 || *has_guess {
-            // Position, quaternion, residual, iterations, status: bit for bit.
+            // Position, pitch, quaternion, residual, iterations, status: bit for bit.
             for (c, (u, v)) in x.iter().zip(y).enumerate() {
-                if !(3..6).contains(&c) {
+                if c != 3 && c != 5 {
                     assert!(same_bits(*u, *v), "row {k}, column {c}: {u:e} vs {v:e}");
                 }
             }
-            // Roll, pitch, yaw: the recording's came from nalgebra's `euler_angles`, which
+            // Roll and yaw: the recording's came from nalgebra's `euler_angles`, which
             // divides each atan2's arguments by cos(pitch); `pose::to_xyz_rpy_deg` no
-            // longer does. The angles are bit for bit those of the recorded pose (its
-            // quaternion taken as written, no renormalization), and its recorded angles
-            // to rounding.
+            // longer does. All three angles are bit for bit those of the recorded pose
+            // (its quaternion taken as written, no renormalization), and roll and yaw its
+            // recorded ones to rounding.
             let recorded = stewart_kinematics::Isometry3::from_parts(
                 stewart_kinematics::Vector3::new(x[0], x[1], x[2]).into(),
                 stewart_kinematics::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
