@@ -60,10 +60,6 @@ pub struct FkArgs {
 /// given, they are checked).
 fn check_limits(g: &Geometry, lengths: &[f64; 6]) -> Result<(), String> {
     if let Some(lim) = g.limits() {
-        // All six compared without a branch first: the common case of a batch row.
-        if lengths.iter().fold(true, |ok, &l| ok & lim.contains(l)) {
-            return Ok(());
-        }
         if let Some((i, l)) = lengths.iter().enumerate().find(|(_, l)| !lim.contains(**l)) {
             return Err(format!(
                 "l{} = {} m is outside the actuator limits [{}, {}] m",

@@ -198,30 +198,15 @@ mod tests {
         // row is this block's.
         let first = out.clone();
         let other: Vec<BatchRow> = rows.iter().rev().cloned().collect();
+        let solve = |rows: &[BatchRow], out: &mut Vec<_>| {
+            solve_block(&g, &g.home_pose(), rows, BlockSolver::Newton(opts), out)
+        };
         for n in [rows.len(), 700, 5] {
             let mut reused = Vec::new();
-            solve_block(
-                &g,
-                &g.home_pose(),
-                &other[..n],
-                BlockSolver::Newton(opts),
-                &mut reused,
-            );
-            solve_block(
-                &g,
-                &g.home_pose(),
-                &rows,
-                BlockSolver::Newton(opts),
-                &mut reused,
-            );
+            solve(&other[..n], &mut reused);
+            solve(&rows, &mut reused);
             assert_eq!(format!("{reused:?}"), format!("{first:?}"), "{n}");
-            solve_block(
-                &g,
-                &g.home_pose(),
-                &rows[..300],
-                BlockSolver::Newton(opts),
-                &mut reused,
-            );
+            solve(&rows[..300], &mut reused);
             assert_eq!(format!("{reused:?}"), format!("{:?}", &first[..300]), "{n}");
         }
     }
