@@ -227,11 +227,11 @@ pub struct AtomicFile {
 }
 
 /// Bytes after which the written part of a file is handed to the disk without waiting.
-const WRITEBACK_BYTES: u64 = 4 << 20;
+const WRITEBACK_BYTES: u64 = 1 << 20;
 
 /// Bytes after which a thread of the file's own makes what is written so far durable
 /// (`fdatasync`) while the writing goes on (on Linux).
-const DURABLE_BYTES: u64 = 8 << 20;
+const DURABLE_BYTES: u64 = 2 << 20;
 
 /// The temporary file under [`AtomicFile`]'s buffer.
 ///
@@ -501,7 +501,7 @@ mod tests {
         let data = pattern((7 << 20) + 123);
         let mut f = AtomicFile::create(&path).unwrap();
         // Pieces of every size, from one byte to more than the 64 KiB buffer; 7 MiB in
-        // all, past the 4 MiB writeback step.
+        // all, past several writeback and sync steps (1 and 2 MiB).
         let sizes = [1, 7, 4096, 65_537, (1 << 20) + 3, 333];
         let (mut at, mut k) = (0, 0);
         while at < data.len() {
