@@ -1,6 +1,6 @@
 //! A block of a batch: rows solved as [`LANES`] warm-started sequences side by side.
 
-use super::lanes::{newton4, LANES};
+use super::lanes::{newton4_in, Workspace4, LANES};
 use super::{newton, FkError, FkSolution, NewtonOptions, WarmStart};
 use crate::Geometry;
 use nalgebra::Isometry3;
@@ -22,7 +22,7 @@ pub type RowSolve<'a> =
 /// How the rows of a block are solved.
 #[derive(Clone, Copy)]
 pub enum BlockSolver<'a> {
-    /// [`newton`], four rows at a time ([`newton4`]): the same results, bit for bit.
+    /// [`newton`], four rows at a time ([`super::newton4`]): the same results, bit for bit.
     Newton(NewtonOptions),
     /// Any other solve of one row from a guess (the constraint formulation), row by row.
     Each(&'a RowSolve<'a>),
@@ -45,7 +45,7 @@ pub fn sequences(n: usize, group: usize) -> [std::ops::Range<usize>; LANES] {
 /// The block is cut into runs of [`RUN`] consecutive rows ([`sequences`]), each one
 /// warm-started sequence ([`WarmStart`]) whose first row starts from `first_guess`;
 /// [`LANES`] runs advance together, their rows' first attempts solved at once by
-/// [`newton4`]. The results depend only on the rows and `first_guess`, not on how many
+/// [`super::newton4`]. The results depend only on the rows and `first_guess`, not on how many
 /// blocks run at once or where. Allocation-free once `out` has grown to the block's size.
 ///
 /// ```
@@ -75,10 +75,11 @@ pub fn solve_block(
     out.resize(rows.len(), Err(FkError::InvalidGuess));
     // One start cloned: `WarmStart::new` finds the home pose by bisection.
     let start = WarmStart::new(g, *first_guess);
+    let mut work = Workspace4::new(g);
     for group in 0..rows.len().div_ceil(LANES * RUN) {
         let runs = sequences(rows.len(), group);
         let mut warm: [WarmStart; LANES] = std::array::from_fn(|_| start.clone());
-        solve_runs(g, rows, &runs, &mut warm, solver, out);
+        solve_runs(g, rows, &runs, &mut warm, solver, &mut work, out);
     }
 }
 
@@ -89,6 +90,7 @@ fn solve_runs(
     runs: &[std::ops::Range<usize>; LANES],
     warm: &mut [WarmStart; LANES],
     solver: BlockSolver,
+    work: &mut Workspace4,
     out: &mut [Result<FkSolution, FkError>],
 ) {
     for k in 0..runs[0].len() {
@@ -103,7 +105,7 @@ fn solve_runs(
                     (Some(i), Some(a)) => Some((&rows[i].lengths, &a.guess)),
                     _ => None,
                 });
-                let first = newton4(g, lanes, &opts);
+                let first = newton4_in(work, g, lanes, &opts);
                 for (j, first) in first.into_iter().enumerate() {
                     if let (Some(i), Some(a), Some(first)) = (index[j], &attempt[j], first) {
                         let l = &rows[i].lengths;

@@ -379,6 +379,28 @@ struct Frame {
     platform: [V3; 6],
 }
 
+/// What [`newton4`] works in: the robot's joints in lanes and the two evaluations of the
+/// legs it alternates between. Made once for many calls (a block of a batch), so that a
+/// call neither rebuilds the joints nor clears 3.5 KB of buffers that every evaluation
+/// overwrites anyway.
+pub(crate) struct Workspace4 {
+    frame: Frame,
+    legs: [Legs4; 2],
+}
+
+impl Workspace4 {
+    /// The workspace of `g`'s solves.
+    pub(crate) fn new(g: &Geometry) -> Self {
+        Workspace4 {
+            frame: Frame {
+                base: (*g.base()).map(|a| V3::splat(&a)),
+                platform: (*g.platform()).map(|b| V3::splat(&b)),
+            },
+            legs: [Legs4::ZERO, Legs4::ZERO],
+        }
+    }
+}
+
 /// What became of a lane.
 #[derive(Clone, Copy, PartialEq)]
 enum Lane {
@@ -413,16 +435,26 @@ pub fn newton4(
     rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
     opts: &NewtonOptions,
 ) -> [Option<Result<FkSolution, FkError>>; LANES] {
+    newton4_in(&mut Workspace4::new(g), g, rows, opts)
+}
+
+/// [`newton4`] in a workspace made for `g` ([`Workspace4::new`]), kept from call to call.
+pub(crate) fn newton4_in(
+    w: &mut Workspace4,
+    g: &Geometry,
+    rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
+    opts: &NewtonOptions,
+) -> [Option<Result<FkSolution, FkError>>; LANES] {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: the processor has the AVX instructions the function is compiled
             // with (detected just above).
-            let lane = unsafe { newton4_avx(g, rows, opts) };
+            let lane = unsafe { newton4_avx(w, g, rows, opts) };
             return finish(g, rows, opts, lane);
         }
     }
-    finish(g, rows, opts, newton4_lanes(g, rows, opts))
+    finish(g, rows, opts, newton4_lanes(w, g, rows, opts))
 }
 
 /// [`newton4_lanes`] compiled with 256-bit vector instructions. The roundings are those
@@ -433,16 +465,18 @@ pub fn newton4(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 fn newton4_avx(
+    w: &mut Workspace4,
     g: &Geometry,
     rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
     opts: &NewtonOptions,
 ) -> [Lane; LANES] {
-    newton4_lanes(g, rows, opts)
+    newton4_lanes(w, g, rows, opts)
 }
 
 /// The kernel: each lane converged in it, or left it (to be solved by [`newton`]).
 #[inline(always)]
 fn newton4_lanes(
+    w: &mut Workspace4,
     g: &Geometry,
     rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
     opts: &NewtonOptions,
@@ -481,13 +515,11 @@ fn newton4_lanes(
     }
     // Renormalized on entry, as `newton` does.
     let mut q = q_raw.normalized();
-    let frame = Frame {
-        base: (*g.base()).map(|a| V3::splat(&a)),
-        platform: (*g.platform()).map(|b| V3::splat(&b)),
-    };
-    let (mut here, mut there) = (Legs4::ZERO, Legs4::ZERO);
-    let (mut cur, mut next) = (&mut here, &mut there);
-    cur.evaluate(&frame, &lengths, &t, &q);
+    let frame = &w.frame;
+    // Each evaluation overwrites every field before it is read.
+    let [here, there] = &mut w.legs;
+    let (mut cur, mut next) = (here, there);
+    cur.evaluate(frame, &lengths, &t, &q);
     for it in 0..=opts.max_iterations {
         let residual = cur.residual();
         let converged = residual.test(F4(tolerance), |r, tol| r <= tol);
@@ -545,7 +577,7 @@ fn newton4_lanes(
         };
         let t_n = t.add(&dt);
         let q_n = exp.mul(&q);
-        next.evaluate(&frame, &lengths, &t_n, &q_n);
+        next.evaluate(frame, &lengths, &t_n, &q_n);
         let bound = F4::splat(1.0 - 1e-4) * cur.merit;
         for k in 0..LANES {
             if lane[k] != Lane::Running {
@@ -609,17 +641,20 @@ mod tests {
     fn check_on(g: &Geometry, rows: &[([f64; 6], Isometry3<f64>)], empty_every: usize) -> usize {
         let opts = NewtonOptions::default();
         let mut in_kernel = 0;
+        // The vector build in one workspace for all the rows, the portable one in a new
+        // workspace each time: what a call leaves in the workspace does not matter.
+        let mut reused = Workspace4::new(g);
         for (n, four) in rows.chunks(LANES).enumerate() {
             let lanes: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES] = std::array::from_fn(|k| {
                 let empty = empty_every > 0 && (n * LANES + k).is_multiple_of(empty_every);
                 four.get(k).filter(|_| !empty).map(|(l, p)| (l, p))
             });
-            let lane = newton4_lanes(g, lanes, &opts);
+            let lane = newton4_lanes(&mut Workspace4::new(g), g, lanes, &opts);
             in_kernel += lane.iter().filter(|l| matches!(l, Lane::Done(_))).count();
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx") {
                 // SAFETY: the processor has AVX (detected just above).
-                let vector = unsafe { newton4_avx(g, lanes, &opts) };
+                let vector = unsafe { newton4_avx(&mut reused, g, lanes, &opts) };
                 assert!(vector == lane, "the vector build chose otherwise");
             }
             let got = newton4(g, lanes, &opts);
