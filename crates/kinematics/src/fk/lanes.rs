@@ -403,7 +403,7 @@ impl Workspace4 {
 
 /// What became of a lane.
 #[derive(Clone, Copy, PartialEq)]
-enum Lane {
+pub(crate) enum Lane {
     /// No row in this lane.
     Empty,
     /// Still iterating in the kernel.
@@ -435,26 +435,28 @@ pub fn newton4(
     rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
     opts: &NewtonOptions,
 ) -> [Option<Result<FkSolution, FkError>>; LANES] {
-    newton4_in(&mut Workspace4::new(g), g, rows, opts)
+    let lane = newton4_in(&mut Workspace4::new(g), g, rows, opts);
+    finish(g, rows, opts, lane)
 }
 
-/// [`newton4`] in a workspace made for `g` ([`Workspace4::new`]), kept from call to call.
+/// The lanes of [`newton4`] in a workspace made for `g` ([`Workspace4::new`]), kept from
+/// call to call: a lane [`Lane::Done`] holds its row's result, [`Lane::Scalar`] a row
+/// whose result is [`newton`]'s from its guess, [`Lane::Empty`] no row.
 pub(crate) fn newton4_in(
     w: &mut Workspace4,
     g: &Geometry,
     rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
     opts: &NewtonOptions,
-) -> [Option<Result<FkSolution, FkError>>; LANES] {
+) -> [Lane; LANES] {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: the processor has the AVX instructions the function is compiled
             // with (detected just above).
-            let lane = unsafe { newton4_avx(w, g, rows, opts) };
-            return finish(g, rows, opts, lane);
+            return unsafe { newton4_avx(w, g, rows, opts) };
         }
     }
-    finish(g, rows, opts, newton4_lanes(w, g, rows, opts))
+    newton4_lanes(w, g, rows, opts)
 }
 
 /// [`newton4_lanes`] compiled with 256-bit vector instructions. The roundings are those
