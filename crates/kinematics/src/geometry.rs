@@ -149,6 +149,8 @@ pub struct Geometry {
     design: DesignLimits,
     /// The largest joint coordinate magnitude, m.
     size: f64,
+    /// The height of [`Geometry::home_pose`], found once by [`Geometry::new`], m.
+    home_height: f64,
 }
 
 /// Joints closer than this are taken as coincident, m.
@@ -176,12 +178,13 @@ impl Geometry {
             .chain(&platform)
             .map(|p| p.amax())
             .fold(0.0, f64::max);
-        let g = Geometry {
+        let mut g = Geometry {
             base,
             platform,
             limits,
             design: DesignLimits::default(),
             size,
+            home_height: 0.0,
         };
         if let Some(l) = limits {
             LegLimits::new(l.min, l.max)?;
@@ -198,6 +201,7 @@ impl Geometry {
                 });
             }
         }
+        g.home_height = g.find_home_height();
         Ok(g)
     }
 
@@ -319,6 +323,17 @@ impl Geometry {
     /// that radius when the rings are far apart). [`Geometry::new`] refuses limits
     /// whose mid-stroke is too short for such a pose.
     pub fn home_pose(&self) -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Translation3::new(0.0, 0.0, self.home_height),
+            UnitQuaternion::identity(),
+        )
+    }
+}
+
+impl Geometry {
+    /// The height of the home pose ([`Geometry::home_pose`]), by bisection on the mean leg
+    /// length (200 halvings: to the last bit).
+    fn find_home_height(&self) -> f64 {
         let target = match self.limits {
             Some(l) => 0.5 * (l.min + l.max),
             None => {
@@ -356,14 +371,9 @@ impl Geometry {
                 hi = mid;
             }
         }
-        Isometry3::from_parts(
-            Translation3::new(0.0, 0.0, 0.5 * (lo + hi)),
-            UnitQuaternion::identity(),
-        )
+        0.5 * (lo + hi)
     }
-}
 
-impl Geometry {
     /// Mean leg length with ring 2 level and its origin at height `z` on ring 1's z axis.
     fn mean_length_at(&self, z: f64) -> f64 {
         (0..6)

@@ -1,6 +1,6 @@
 //! A block of a batch: rows solved as [`LANES`] warm-started sequences side by side.
 
-use super::lanes::{newton4_in, Lane, Workspace4, LANES};
+use super::lanes::{newton4_in, Workspace4, LANES};
 use super::{newton, FkError, FkSolution, NewtonOptions, WarmStart};
 use crate::Geometry;
 use nalgebra::Isometry3;
@@ -106,14 +106,11 @@ fn solve_runs(
                     _ => None,
                 });
                 // What `newton4` returns, lane by lane, without building its array.
-                let lane = newton4_in(work, g, lanes, &opts);
+                let lane = newton4_in(work, lanes, &opts);
                 for (j, lane) in lane.into_iter().enumerate() {
                     if let (Some(i), Some(a)) = (index[j], &attempt[j]) {
                         let l = &rows[i].lengths;
-                        let first = match lane {
-                            Lane::Done(s) => Ok(s),
-                            _ => newton(g, l, &a.guess, &opts),
-                        };
+                        let first = lane.result(g, l, &a.guess, &opts);
                         out[i] = warm[j].record(a, first, |guess| newton(g, l, guess, &opts));
                     }
                 }

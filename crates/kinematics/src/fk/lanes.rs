@@ -379,19 +379,21 @@ struct Frame {
     platform: [V3; 6],
 }
 
-/// What [`newton4`] works in: the robot's joints in lanes and the two evaluations of the
-/// legs it alternates between. Made once for many calls (a block of a batch), so that a
-/// call neither rebuilds the joints nor clears 3.5 KB of buffers that every evaluation
-/// overwrites anyway.
-pub(crate) struct Workspace4 {
+/// What [`newton4`] works in: the geometry it solves, its joints in lanes and the two
+/// evaluations of the legs it alternates between. Made once for many calls (a block of a
+/// batch), so that a call neither rebuilds the joints nor clears 3.5 KB of buffers that
+/// every evaluation overwrites anyway.
+pub(crate) struct Workspace4<'g> {
+    g: &'g Geometry,
     frame: Frame,
     legs: [Legs4; 2],
 }
 
-impl Workspace4 {
+impl<'g> Workspace4<'g> {
     /// The workspace of `g`'s solves.
-    pub(crate) fn new(g: &Geometry) -> Self {
+    pub(crate) fn new(g: &'g Geometry) -> Self {
         Workspace4 {
+            g,
             frame: Frame {
                 base: (*g.base()).map(|a| V3::splat(&a)),
                 platform: (*g.platform()).map(|b| V3::splat(&b)),
@@ -412,6 +414,24 @@ pub(crate) enum Lane {
     Done(FkSolution),
     /// Left the kernel: solved by [`newton`] from its guess.
     Scalar,
+}
+
+impl Lane {
+    /// The result of the lane's row (`lengths` from `guess`): the kernel's, else
+    /// [`newton`]'s from the guess.
+    #[inline(always)]
+    pub(crate) fn result(
+        self,
+        g: &Geometry,
+        lengths: &[f64; 6],
+        guess: &Isometry3<f64>,
+        opts: &NewtonOptions,
+    ) -> Result<FkSolution, FkError> {
+        match self {
+            Lane::Done(s) => Ok(s),
+            _ => newton(g, lengths, guess, opts),
+        }
+    }
 }
 
 /// Solves up to four rows at once: lane `k` holds the lengths and guess of a row, or
@@ -435,16 +455,16 @@ pub fn newton4(
     rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
     opts: &NewtonOptions,
 ) -> [Option<Result<FkSolution, FkError>>; LANES] {
-    let lane = newton4_in(&mut Workspace4::new(g), g, rows, opts);
-    finish(g, rows, opts, lane)
+    let lane = newton4_in(&mut Workspace4::new(g), rows, opts);
+    std::array::from_fn(|k| rows[k].map(|(l, guess)| lane[k].result(g, l, guess, opts)))
 }
 
-/// The lanes of [`newton4`] in a workspace made for `g` ([`Workspace4::new`]), kept from
-/// call to call: a lane [`Lane::Done`] holds its row's result, [`Lane::Scalar`] a row
-/// whose result is [`newton`]'s from its guess, [`Lane::Empty`] no row.
+/// The lanes of [`newton4`] in a workspace kept from call to call (the geometry is the
+/// workspace's): a lane [`Lane::Done`] holds its row's result, [`Lane::Scalar`] a row
+/// whose result is [`newton`]'s from its guess, [`Lane::Empty`] no row
+/// ([`Lane::result`] gives each row's result).
 pub(crate) fn newton4_in(
     w: &mut Workspace4,
-    g: &Geometry,
     rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
     opts: &NewtonOptions,
 ) -> [Lane; LANES] {
@@ -453,10 +473,10 @@ pub(crate) fn newton4_in(
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: the processor has the AVX instructions the function is compiled
             // with (detected just above).
-            return unsafe { newton4_avx(w, g, rows, opts) };
+            return unsafe { newton4_avx(w, rows, opts) };
         }
     }
-    newton4_lanes(w, g, rows, opts)
+    newton4_lanes(w, rows, opts)
 }
 
 /// [`newton4_lanes`] compiled with 256-bit vector instructions. The roundings are those
@@ -468,21 +488,20 @@ pub(crate) fn newton4_in(
 #[target_feature(enable = "avx")]
 fn newton4_avx(
     w: &mut Workspace4,
-    g: &Geometry,
     rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
     opts: &NewtonOptions,
 ) -> [Lane; LANES] {
-    newton4_lanes(w, g, rows, opts)
+    newton4_lanes(w, rows, opts)
 }
 
 /// The kernel: each lane converged in it, or left it (to be solved by [`newton`]).
 #[inline(always)]
 fn newton4_lanes(
     w: &mut Workspace4,
-    g: &Geometry,
     rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
     opts: &NewtonOptions,
 ) -> [Lane; LANES] {
+    let g = w.g;
     let mut lane = [Lane::Empty; LANES];
     let mut tolerance = [0.0; LANES];
     let mut lengths = [F4::splat(1.0); 6];
@@ -597,21 +616,6 @@ fn newton4_lanes(
     lane
 }
 
-/// The results of [`newton4`] from the lanes' fates.
-#[inline(always)]
-fn finish(
-    g: &Geometry,
-    rows: [Option<(&[f64; 6], &Isometry3<f64>)>; LANES],
-    opts: &NewtonOptions,
-    lane: [Lane; LANES],
-) -> [Option<Result<FkSolution, FkError>>; LANES] {
-    std::array::from_fn(|k| match (lane[k], rows[k]) {
-        (Lane::Done(s), _) => Some(Ok(s)),
-        (_, Some((l, guess))) => Some(newton(g, l, guess, opts)),
-        (_, None) => None,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -651,12 +655,12 @@ mod tests {
                 let empty = empty_every > 0 && (n * LANES + k).is_multiple_of(empty_every);
                 four.get(k).filter(|_| !empty).map(|(l, p)| (l, p))
             });
-            let lane = newton4_lanes(&mut Workspace4::new(g), g, lanes, &opts);
+            let lane = newton4_lanes(&mut Workspace4::new(g), lanes, &opts);
             in_kernel += lane.iter().filter(|l| matches!(l, Lane::Done(_))).count();
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx") {
                 // SAFETY: the processor has AVX (detected just above).
-                let vector = unsafe { newton4_avx(&mut reused, g, lanes, &opts) };
+                let vector = unsafe { newton4_avx(&mut reused, lanes, &opts) };
                 assert!(vector == lane, "the vector build chose otherwise");
             }
             let got = newton4(g, lanes, &opts);
@@ -664,7 +668,8 @@ mod tests {
             let same = |a: &dyn std::fmt::Debug, b: &dyn std::fmt::Debug| {
                 format!("{a:?}") == format!("{b:?}")
             };
-            let portable = finish(g, lanes, &opts, lane);
+            let portable: [Option<_>; LANES] =
+                std::array::from_fn(|k| lanes[k].map(|(l, p)| lane[k].result(g, l, p, &opts)));
             assert!(same(&portable, &got), "the vector build differs");
             for k in 0..LANES {
                 let want = lanes[k].map(|(l, p)| newton(g, l, p, &opts));
