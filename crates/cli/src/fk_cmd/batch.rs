@@ -381,6 +381,15 @@ impl Reader<'_> {
     }
 }
 
+/// Whether six leg lengths pass every check of a row ([`table::npy_row`]: finite and
+/// > 0) and of the geometry's limits ([`check_limits`]), in one pass without a message.
+fn plain_lengths(l: &[f64; 6], limits: Option<stewart_kinematics::LegLimits>) -> bool {
+    // Without limits, `x <= f64::MAX` refuses the infinities; NaN fails every comparison.
+    let (lo, hi) = limits.map_or((0.0, f64::MAX), |m| (m.min, m.max));
+    let ok = |x: f64| x > 0.0 && x >= lo && x <= hi;
+    l.iter().fold(true, |all, &x| all & ok(x))
+}
+
 /// One solved row as it is formatted: a pose (Newton, constraints) or every real mode
 /// (`all`).
 enum Solved<'r> {
@@ -450,7 +459,22 @@ impl Worker<'_> {
                 }
             }
             Format::Npy { cols, .. } => {
+                let limits = self.g.limits();
                 for (k, bytes) in b.data.chunks_exact(8 * cols).enumerate() {
+                    // The common row, six good lengths, straight in; any other row (a
+                    // guess, a refused value) through the checks that name its fault.
+                    if cols == 6 {
+                        let lengths: [f64; 6] = std::array::from_fn(|i| {
+                            f64::from_le_bytes(bytes[8 * i..8 * i + 8].try_into().expect("8 bytes"))
+                        });
+                        if plain_lengths(&lengths, limits) {
+                            self.batch.push(fk::BatchRow {
+                                lengths,
+                                guess: None,
+                            });
+                            continue;
+                        }
+                    }
                     let at = b.first_row + k;
                     let r = match table::npy_row(bytes) {
                         Ok(r) => r,
@@ -969,4 +993,51 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
         )));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use stewart_kinematics::builtin_cpr;
+
+    /// Values at and around every edge of the checks: signs, zeros, infinities, NaN, the
+    /// smallest and largest numbers, the limits and their neighbours.
+    fn edge_value() -> impl Strategy<Value = f64> {
+        let g = builtin_cpr();
+        let lim = g.limits().expect("the built-in robot has limits");
+        let near = |x: f64| [x.next_down(), x, x.next_up()];
+        let mut v = vec![
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.0,
+            -0.0,
+            -0.7,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            0.7,
+        ];
+        v.extend(near(lim.min));
+        v.extend(near(lim.max));
+        prop_oneof![proptest::sample::select(v), -2.0f64..2.0, any::<f64>(),]
+    }
+
+    proptest! {
+        /// The single-pass test of a `.npy` row takes exactly the rows that the checks
+        /// naming a fault take, with and without the geometry's limits.
+        #[test]
+        fn plain_lengths_is_the_checks_of_a_row(
+            l in proptest::array::uniform6(edge_value()),
+            limited in any::<bool>(),
+        ) {
+            let g = builtin_cpr();
+            let g = if limited { g } else { g.with_limits(None).unwrap() };
+            let bytes: Vec<u8> = l.iter().flat_map(|x| x.to_le_bytes()).collect();
+            let checked = table::npy_row(&bytes).is_ok() && check_limits(&g, &l).is_ok();
+            prop_assert_eq!(plain_lengths(&l, g.limits()), checked);
+        }
+    }
 }
