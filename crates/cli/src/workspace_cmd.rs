@@ -9,6 +9,8 @@ use crate::plot::{self, Axes, Frame};
 use plotters::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
+use stewart_kinematics::param::geometry::{LEG_RADIUS, MAX_JOINT_ANGLE_DEG};
+use stewart_kinematics::param::{self, Param};
 use stewart_kinematics::statics::{transmission_extremes, TransmissionExtremes};
 use stewart_kinematics::workspace::{
     boundary_mesh, constant_orientation, orientation_workspace, slice, Bounds, Checker, Limit,
@@ -42,41 +44,28 @@ impl LimitArgs {
     /// leg radius the geometry gives, else the defaults; checked.
     pub fn limits(&self, g: &Geometry) -> CliResult<Limits> {
         let design = g.design_limits();
+        let option = |p: Param, flag: &'static str, v: f64| {
+            p.named(flag)
+                .check(v)
+                .map_err(|e| CliError::input(e.to_string()))
+        };
         let a = match self.max_joint_angle_deg {
-            Some(a) => {
-                if !(a > 0.0 && a <= 180.0) {
-                    return Err(CliError::input(format!(
-                        "--max-joint-angle-deg = {a}: must lie in (0, 180] degrees"
-                    )));
-                }
-                a.to_radians()
-            }
+            Some(a) => option(MAX_JOINT_ANGLE_DEG, "--max-joint-angle-deg", a)?.to_radians(),
             None => design
                 .max_joint_angle
                 .unwrap_or(stewart_kinematics::workspace::DEFAULT_MAX_JOINT_ANGLE),
         };
         let r = match self.leg_radius {
-            Some(r) => {
-                if !(r.is_finite() && r >= 0.0) {
-                    return Err(CliError::input(format!(
-                        "--leg-radius = {r}: must be a finite number >= 0 (m)"
-                    )));
-                }
-                r
-            }
+            Some(r) => option(LEG_RADIUS, "--leg-radius", r)?,
             None => design.leg_radius.unwrap_or(DEFAULT_LEG_RADIUS),
         };
-        if self.max_condition.is_nan() || self.max_condition < 1.0 {
-            return Err(CliError::input(format!(
-                "--max-condition = {}: must be a number >= 1",
-                self.max_condition
-            )));
-        }
+        let max_condition = param::geometry::max_condition("--max-condition", self.max_condition)
+            .map_err(|e| CliError::input(e.to_string()))?;
         Ok(Limits {
             stroke: g.limits(),
             max_joint_angle: Some(a),
             leg_radius: (r > 0.0).then_some(r),
-            max_condition: self.max_condition,
+            max_condition,
         })
     }
 }

@@ -1,7 +1,9 @@
 //! Parameters of a climb: the control algorithm's inputs and the mission.
 
-use crate::error::{in_range, positive, ClimbError};
+use crate::error::ClimbError;
+use crate::params::*;
 use crate::robot::Drive;
+use stewart_kinematics::fmt::number;
 
 /// Which forward kinematics the planner runs on the encoder lengths.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -233,16 +235,23 @@ impl ClimbConfig {
     pub fn validate(&self) -> Result<(), ClimbError> {
         match self.step {
             StepRule::Fixed(d) => {
-                in_range("climb.delta", d, 1e-3, 1.0)?;
+                CLIMB_DELTA.check(d)?;
             }
             StepRule::Adaptive {
                 max,
                 min,
                 reference_bend_radius,
             } => {
-                in_range("climb.delta", max, 1e-3, 1.0)?;
-                in_range("climb.min_delta", min, 1e-3, max)?;
-                positive("climb.reference_bend_radius", reference_bend_radius)?;
+                CLIMB_DELTA.check(max)?;
+                CLIMB_MIN_DELTA.check(min)?;
+                if min > max {
+                    return Err(ClimbError::param(
+                        "climb.min_delta",
+                        min,
+                        format!("must be <= climb.delta = {}", number(max)),
+                    ));
+                }
+                CLIMB_REFERENCE_BEND_RADIUS.check(reference_bend_radius)?;
             }
         }
         if let Some(n) = self.n_cycles {
@@ -254,24 +263,14 @@ impl ClimbConfig {
                 ));
             }
         }
-        in_range("climb.top_margin", self.top_margin, 0.0, 100.0)?;
+        CLIMB_TOP_MARGIN.check(self.top_margin)?;
         self.installation.validate()?;
-        in_range(
-            "climb.ground_clearance_m",
-            self.ground_clearance,
-            0.05,
-            100.0,
-        )?;
-        in_range("climb.max_condition", self.max_condition, 1.0, 1e12)?;
-        in_range(
-            "climb.max_phi_q_condition",
-            self.max_phi_q_condition,
-            1.0,
-            1e12,
-        )?;
-        in_range("climb.turn_deg", self.turn_deg, -3600.0, 3600.0)?;
-        in_range("climb.turn_step_deg", self.turn_step_deg, 0.1, 45.0)?;
-        in_range("climb.clearance_step", self.clearance_step, 1e-4, 0.5)?;
+        CLIMB_GROUND_CLEARANCE.check(self.ground_clearance)?;
+        CLIMB_MAX_CONDITION.check(self.max_condition)?;
+        CLIMB_MAX_PHI_Q_CONDITION.check(self.max_phi_q_condition)?;
+        CLIMB_TURN_DEG.check(self.turn_deg)?;
+        CLIMB_TURN_STEP_DEG.check(self.turn_step_deg)?;
+        CLIMB_CLEARANCE_STEP.check(self.clearance_step)?;
         Ok(())
     }
 }
@@ -297,10 +296,10 @@ impl Installation {
         const TILTS: [&str; 2] = ["climb.ring1_tilt_deg", "climb.ring2_tilt_deg"];
         for r in 0..2 {
             for v in self.offset_m[r] {
-                in_range(OFFSETS[r], v, -0.2, 0.2)?;
+                CLIMB_RING_OFFSET.check_as(OFFSETS[r], v)?;
             }
             for v in self.tilt_deg[r] {
-                in_range(TILTS[r], v, -20.0, 20.0)?;
+                CLIMB_RING_TILT_DEG.check_as(TILTS[r], v)?;
             }
         }
         Ok(())

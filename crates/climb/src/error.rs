@@ -51,45 +51,25 @@ impl ClimbError {
     }
 }
 
-/// Checks that `value` is finite.
-pub(crate) fn finite(field: &str, value: f64) -> Result<f64, ClimbError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(ClimbError::param(field, value, "must be a finite number"))
-    }
-}
-
-/// Checks that `value` is finite and `> 0`.
-pub(crate) fn positive(field: &str, value: f64) -> Result<f64, ClimbError> {
-    finite(field, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ClimbError::param(field, value, "must be > 0"))
-    }
-}
-
-/// Checks that `value` is finite and `>= 0`.
-pub(crate) fn non_negative(field: &str, value: f64) -> Result<f64, ClimbError> {
-    finite(field, value)?;
-    if value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ClimbError::param(field, value, "must be >= 0"))
+impl From<stewart_kinematics::param::OutOfRange> for ClimbError {
+    fn from(e: stewart_kinematics::param::OutOfRange) -> Self {
+        ClimbError::param(e.field, e.value, e.requirement)
     }
 }
 
 /// Checks that `lo <= value <= hi` (and finite).
 pub(crate) fn in_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<f64, ClimbError> {
-    finite(field, value)?;
-    if (lo..=hi).contains(&value) {
+    if value.is_finite() && (lo..=hi).contains(&value) {
         Ok(value)
     } else {
         Err(ClimbError::param(
             field,
             value,
-            format!("must be in [{lo}, {hi}]"),
+            format!(
+                "must be a finite number in [{}, {}]",
+                stewart_kinematics::fmt::number(lo),
+                stewart_kinematics::fmt::number(hi)
+            ),
         ))
     }
 }

@@ -30,6 +30,7 @@ pub mod correction;
 pub mod envelope;
 pub mod error;
 pub mod interlock;
+pub mod params;
 pub mod planner;
 pub mod prediction;
 pub mod protocol;

@@ -659,6 +659,95 @@ impl MissionSpec {
     }
 }
 
+/// Every number of a `hello` through the range its scenario key has ([`crate::params`]),
+/// named as the `hello` names it.
+fn check_ranges(r: &RobotSpec, m: &MissionSpec) -> Result<(), String> {
+    use crate::params::*;
+    use stewart_kinematics::param::Param;
+    let mut checks: Vec<(Param, String, f64)> = vec![
+        (
+            JOINT_LIMIT_DEG,
+            "robot.joint_limits_deg[0]".into(),
+            r.joint_limits_deg[0],
+        ),
+        (
+            JOINT_LIMIT_DEG,
+            "robot.joint_limits_deg[1]".into(),
+            r.joint_limits_deg[1],
+        ),
+        (
+            SENSOR_MOUNT_RADIUS,
+            "robot.ranger_mount_radius".into(),
+            r.ranger_mount_radius,
+        ),
+        (
+            DRIVE_MAX_VELOCITY,
+            "robot.max_velocity".into(),
+            r.max_velocity,
+        ),
+        (
+            DRIVE_MAX_ACCELERATION,
+            "robot.max_acceleration".into(),
+            r.max_acceleration,
+        ),
+        (DRIVE_MAX_JERK, "robot.max_jerk".into(), r.max_jerk),
+        (
+            DRIVE_CONTROL_RATE_HZ,
+            "robot.control_rate_hz".into(),
+            r.control_rate_hz,
+        ),
+        (
+            DRIVE_CLAMP_SWAP_S,
+            "robot.clamp_swap_s".into(),
+            r.clamp_swap_s,
+        ),
+        (CLIMB_DELTA, "mission.delta".into(), m.delta),
+        (
+            CLIMB_REFERENCE_BEND_RADIUS,
+            "mission.reference_bend_radius".into(),
+            m.reference_bend_radius,
+        ),
+        (
+            CLIMB_MAX_CONDITION,
+            "mission.max_condition".into(),
+            m.max_condition,
+        ),
+        (
+            CLIMB_MAX_PHI_Q_CONDITION,
+            "mission.max_phi_q_condition".into(),
+            m.max_phi_q_condition,
+        ),
+        (CLIMB_TURN_DEG, "mission.turn_deg".into(), m.turn_deg),
+        (
+            CLIMB_TURN_STEP_DEG,
+            "mission.turn_step_deg".into(),
+            m.turn_step_deg,
+        ),
+    ];
+    for (k, a) in r.ranger_azimuths_deg.iter().enumerate() {
+        checks.push((
+            SENSOR_AZIMUTH_DEG,
+            format!("robot.ranger_azimuths_deg[{k}]"),
+            *a,
+        ));
+    }
+    if let Some(p) = r.ranger_lost_echo_probability {
+        checks.push((
+            SENSOR_LOST_ECHO_PROBABILITY,
+            "robot.ranger_lost_echo_probability".into(),
+            p,
+        ));
+    }
+    if let Some(d) = m.min_delta {
+        checks.push((CLIMB_MIN_DELTA, "mission.min_delta".into(), d));
+    }
+    for (p, field, v) in checks {
+        p.check_as(&format!("hello.{field}"), v)
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
 impl Hello {
     /// Checks the hello and builds the controller's setup; the error names the field.
     pub fn setup(&self) -> Result<ControllerSetup, String> {
@@ -670,6 +759,7 @@ impl Hello {
         }
         let r = &self.robot;
         let m = &self.mission;
+        check_ranges(r, m)?;
         let limits = LegLimits::new(r.stroke[0], r.stroke[1])
             .map_err(|e| format!("hello.robot.stroke: {e}"))?;
         let geometry = Geometry::new(
@@ -692,15 +782,9 @@ impl Hello {
             beam_half_angle_deg: 0.0,
             ground: false,
             ground_max_range: 5.0,
-            lost_echo_probability: match r.ranger_lost_echo_probability {
-                None => crate::Robot::builtin().rangers.lost_echo_probability,
-                Some(p) if (0.0..=1.0).contains(&p) => p,
-                Some(p) => {
-                    return Err(format!(
-                        "hello.robot.ranger_lost_echo_probability = {p} must be in [0, 1]"
-                    ))
-                }
-            },
+            lost_echo_probability: r
+                .ranger_lost_echo_probability
+                .unwrap_or(crate::Robot::builtin().rangers.lost_echo_probability),
         };
         let drive = Drive {
             max_velocity: r.max_velocity,

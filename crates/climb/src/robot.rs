@@ -1,7 +1,9 @@
 //! The climbing robot's description: joint layout (from the kinematics crate), the rings'
 //! inner opening, the ultrasonic rangers, the encoders and the actuator drive.
 
-use crate::error::{in_range, non_negative, positive, ClimbError};
+use crate::error::ClimbError;
+use crate::params::*;
+use stewart_kinematics::fmt::number;
 use stewart_kinematics::{builtin_cpr, Geometry, JointAngles, LegLimits};
 
 /// The body of a ring around the structure: an annulus whose inner opening must clear the
@@ -197,46 +199,76 @@ impl Robot {
     pub fn validate(&self) -> Result<(), ClimbError> {
         self.limits()?;
         self.mechanics.validate()?;
-        positive("robot.ring.inner_radius", self.ring.inner_radius)?;
-        positive("robot.ring.thickness", self.ring.thickness)?;
-        positive("robot.ring.clamp_min_radius", self.ring.clamp_min_radius)?;
+        self.validate_ring()?;
+        self.validate_rangers()?;
+        self.encoders.validate()?;
+        self.drive.validate()
+    }
+
+    /// Checks that the structure can pass through the rings at all: its thickest section,
+    /// bark included, inside the rings' opening (`ring.inner_radius`). A structure that fails
+    /// this is bad input for this robot, refused before a climb starts.
+    ///
+    /// ```
+    /// use stewart_climb::{structure::Structure, Robot};
+    /// let robot = Robot::builtin();
+    /// assert!(robot.check_structure(&Structure::straight(3.0, 0.2).unwrap()).is_ok());
+    /// let e = robot.check_structure(&Structure::straight(3.0, 0.5).unwrap()).unwrap_err();
+    /// assert!(e.to_string().starts_with("structure.radius = 0.5 with bark up to 0 m must be <"));
+    /// ```
+    pub fn check_structure(&self, s: &crate::structure::Structure) -> Result<(), ClimbError> {
+        let (_, r_max) = s.radius_range();
+        let thickest = r_max + s.bark().bound();
+        if thickest < self.ring.inner_radius {
+            return Ok(());
+        }
+        Err(ClimbError::param(
+            "structure.radius",
+            r_max,
+            format!(
+                "with bark up to {} m must be < ring.inner_radius = {} m (the rings' opening)",
+                number(s.bark().bound()),
+                number(self.ring.inner_radius)
+            ),
+        ))
+    }
+
+    fn validate_ring(&self) -> Result<(), ClimbError> {
+        RING_INNER_RADIUS.check_as("robot.ring.inner_radius", self.ring.inner_radius)?;
+        RING_THICKNESS.check_as("robot.ring.thickness", self.ring.thickness)?;
+        RING_CLAMP_MIN_RADIUS
+            .check_as("robot.ring.clamp_min_radius", self.ring.clamp_min_radius)?;
         if self.ring.clamp_min_radius >= self.ring.inner_radius {
             return Err(ClimbError::param(
                 "robot.ring.clamp_min_radius",
                 self.ring.clamp_min_radius,
                 format!(
                     "must be < robot.ring.inner_radius = {}",
-                    self.ring.inner_radius
+                    number(self.ring.inner_radius)
                 ),
             ));
         }
-        non_negative("robot.leg_radius", self.leg_radius)?;
-        in_range(
-            "joint_limits.universal_deg",
-            self.joints.universal_deg,
-            1.0,
-            90.0,
-        )?;
-        in_range(
-            "joint_limits.spherical_deg",
-            self.joints.spherical_deg,
-            1.0,
-            90.0,
-        )?;
+        RING_LEG_RADIUS.check_as("robot.leg_radius", self.leg_radius)?;
+        JOINT_LIMIT_DEG.check_as("joint_limits.universal_deg", self.joints.universal_deg)?;
+        JOINT_LIMIT_DEG.check_as("joint_limits.spherical_deg", self.joints.spherical_deg)?;
+        Ok(())
+    }
+
+    fn validate_rangers(&self) -> Result<(), ClimbError> {
         let r = &self.rangers;
-        positive("sensors.mount_radius", r.mount_radius)?;
+        SENSOR_MOUNT_RADIUS.check(r.mount_radius)?;
         if r.mount_radius < self.ring.inner_radius {
             return Err(ClimbError::param(
                 "sensors.mount_radius",
                 r.mount_radius,
                 format!(
                     "must be >= robot.ring.inner_radius = {}",
-                    self.ring.inner_radius
+                    number(self.ring.inner_radius)
                 ),
             ));
         }
         for (k, a) in r.azimuths_deg.iter().enumerate() {
-            in_range(&format!("sensors.azimuths_deg[{k}]"), *a, -360.0, 360.0)?;
+            SENSOR_AZIMUTH_DEG.check_as(&format!("sensors.azimuths_deg[{k}]"), *a)?;
         }
         if !spread_enough(&r.azimuths_deg) {
             return Err(ClimbError::invalid(
@@ -244,39 +276,42 @@ impl Robot {
                 "the three rangers must be at least 30° apart from each other",
             ));
         }
-        non_negative("sensors.noise_sigma", r.noise_sigma)?;
-        non_negative("sensors.resolution", r.resolution)?;
-        non_negative("sensors.min_range", r.min_range)?;
-        positive("sensors.max_range", r.max_range)?;
+        SENSOR_NOISE_SIGMA.check(r.noise_sigma)?;
+        SENSOR_RESOLUTION.check(r.resolution)?;
+        SENSOR_MIN_RANGE.check(r.min_range)?;
+        SENSOR_MAX_RANGE.check(r.max_range)?;
         if r.max_range <= r.min_range {
             return Err(ClimbError::param(
                 "sensors.max_range",
                 r.max_range,
-                format!("must be > sensors.min_range = {}", r.min_range),
+                format!("must be > sensors.min_range = {}", number(r.min_range)),
             ));
         }
-        in_range(
-            "sensors.beam_half_angle_deg",
-            r.beam_half_angle_deg,
-            0.0,
-            45.0,
-        )?;
-        in_range(
-            "sensors.lost_echo_probability",
-            r.lost_echo_probability,
-            0.0,
-            1.0,
-        )?;
-        in_range("sensors.ground_max_range", r.ground_max_range, 0.1, 100.0)?;
-        non_negative("encoders.noise_sigma", self.encoders.noise_sigma)?;
-        non_negative("encoders.resolution", self.encoders.resolution)?;
-        let d = &self.drive;
-        positive("drive.max_velocity", d.max_velocity)?;
-        positive("drive.max_acceleration", d.max_acceleration)?;
-        positive("drive.max_jerk", d.max_jerk)?;
-        in_range("drive.control_rate_hz", d.control_rate_hz, 1.0, 10_000.0)?;
-        non_negative("drive.clamp_swap_s", d.clamp_swap_s)?;
-        in_range("drive.tracking_sigma", d.tracking_sigma, 0.0, 0.01)?;
+        SENSOR_BEAM_HALF_ANGLE_DEG.check(r.beam_half_angle_deg)?;
+        SENSOR_LOST_ECHO_PROBABILITY.check(r.lost_echo_probability)?;
+        SENSOR_GROUND_MAX_RANGE.check(r.ground_max_range)?;
+        Ok(())
+    }
+}
+
+impl Encoders {
+    /// Checks both fields through their declared ranges ([`crate::params`]).
+    pub fn validate(&self) -> Result<(), ClimbError> {
+        ENCODER_NOISE_SIGMA.check(self.noise_sigma)?;
+        ENCODER_RESOLUTION.check(self.resolution)?;
+        Ok(())
+    }
+}
+
+impl Drive {
+    /// Checks every field through its declared range ([`crate::params`]).
+    pub fn validate(&self) -> Result<(), ClimbError> {
+        DRIVE_MAX_VELOCITY.check(self.max_velocity)?;
+        DRIVE_MAX_ACCELERATION.check(self.max_acceleration)?;
+        DRIVE_MAX_JERK.check(self.max_jerk)?;
+        DRIVE_CONTROL_RATE_HZ.check(self.control_rate_hz)?;
+        DRIVE_CLAMP_SWAP_S.check(self.clamp_swap_s)?;
+        DRIVE_TRACKING_SIGMA.check(self.tracking_sigma)?;
         Ok(())
     }
 }
@@ -299,7 +334,7 @@ mod tests {
         r.rangers.noise_sigma = -1.0;
         assert_eq!(
             r.validate().unwrap_err().to_string(),
-            "sensors.noise_sigma = -1 must be >= 0"
+            "sensors.noise_sigma = -1 must be a finite number in [0, 0.05] m"
         );
         let mut r = Robot::builtin();
         r.rangers.azimuths_deg = [0.0, 10.0, 200.0];

@@ -42,7 +42,7 @@
 //!   with `e = (−d, 0)` for the ring that clamps, and the legs' force changes are
 //!   `k_l g_iᵀ x`, `g_i` the leg-length change per ring twist.
 
-use crate::error::{in_range, non_negative, positive, ClimbError};
+use crate::error::ClimbError;
 use crate::rings::Ring;
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, Vector3, Vector6};
 use stewart_kinematics::statics::STANDARD_GRAVITY;
@@ -108,22 +108,19 @@ impl Mechanics {
 
     /// Checks every field; names the first offending one.
     pub fn validate(&self) -> Result<(), ClimbError> {
-        non_negative("mechanics.ring_kg[0]", self.ring_kg[0])?;
-        non_negative("mechanics.ring_kg[1]", self.ring_kg[1])?;
-        non_negative("mechanics.leg_kg", self.leg_kg)?;
-        in_range(
-            "mechanics.leg_com_fraction",
-            self.leg_com_fraction,
-            0.0,
-            1.0,
-        )?;
-        non_negative("mechanics.payload_kg", self.payload_kg)?;
-        for (k, v) in self.payload_offset.iter().enumerate() {
-            in_range(&format!("mechanics.payload_offset[{k}]"), *v, -10.0, 10.0)?;
+        use crate::params::*;
+        for (k, m) in self.ring_kg.iter().enumerate() {
+            MECH_RING_KG.check_as(&format!("mechanics.ring_kg[{k}]"), *m)?;
         }
-        in_range("mechanics.clamp_friction", self.clamp_friction, 0.01, 5.0)?;
-        positive("mechanics.clamp_stiffness", self.clamp_stiffness)?;
-        positive("mechanics.leg_stiffness", self.leg_stiffness)?;
+        MECH_LEG_KG.check(self.leg_kg)?;
+        MECH_LEG_COM_FRACTION.check(self.leg_com_fraction)?;
+        MECH_PAYLOAD_KG.check(self.payload_kg)?;
+        for (k, v) in self.payload_offset.iter().enumerate() {
+            MECH_PAYLOAD_OFFSET.check_as(&format!("mechanics.payload_offset[{k}]"), *v)?;
+        }
+        MECH_CLAMP_FRICTION.check(self.clamp_friction)?;
+        MECH_CLAMP_STIFFNESS.check(self.clamp_stiffness)?;
+        MECH_LEG_STIFFNESS.check(self.leg_stiffness)?;
         if self.total_kg() > 1e5 {
             return Err(ClimbError::param(
                 "mechanics.payload_kg",

@@ -11,7 +11,7 @@
 //! ```
 
 use crate::error::Result;
-use crate::reader::{check_range, range_message, Doc, Lines, Section};
+use crate::reader::{range_message, Doc, Lines, Section};
 use crate::text::{quote, read_text_capped};
 use crate::FormatError;
 use std::path::Path;
@@ -25,15 +25,6 @@ use stewart_climb::{ClimbConfig, ClimbError, FkMethod, Predictor, Robot, StepRul
 pub const MAX_BYTES: u64 = 1 << 20;
 /// Longest `name` and `description`, characters.
 pub const MAX_NAME_CHARS: usize = 200;
-/// Range of `drive.max_velocity`, m/s.
-pub const MAX_VELOCITY: (f64, f64) = (1e-4, 10.0);
-/// Range of `drive.max_acceleration`, m/s².
-pub const MAX_ACCELERATION: (f64, f64) = (1e-4, 100.0);
-/// Range of `drive.max_jerk`, m/s³.
-pub const MAX_JERK: (f64, f64) = (1e-3, 1e4);
-/// Range of `drive.clamp_swap_s`, s.
-pub const CLAMP_SWAP_S: (f64, f64) = (0.0, 60.0);
-
 /// A climbing scenario, validated.
 #[derive(Debug, Clone)]
 pub struct ClimbScenario {
@@ -125,34 +116,11 @@ pub(crate) fn read(doc: &Doc, default_name: &str) -> Result<ClimbScenario> {
     }
     if let Some(mut t) = root.opt_table("drive")? {
         let d = &mut robot.drive;
-        if let Some(v) = t.opt_f64("max_velocity")? {
-            d.max_velocity = check_range(
-                &t,
-                "max_velocity",
-                v,
-                MAX_VELOCITY.0,
-                MAX_VELOCITY.1,
-                " m/s",
-            )?;
-        }
-        if let Some(v) = t.opt_f64("max_acceleration")? {
-            d.max_acceleration = check_range(
-                &t,
-                "max_acceleration",
-                v,
-                MAX_ACCELERATION.0,
-                MAX_ACCELERATION.1,
-                " m/s²",
-            )?;
-        }
-        if let Some(v) = t.opt_f64("max_jerk")? {
-            d.max_jerk = check_range(&t, "max_jerk", v, MAX_JERK.0, MAX_JERK.1, " m/s³")?;
-        }
+        set(&mut t, "max_velocity", &mut d.max_velocity)?;
+        set(&mut t, "max_acceleration", &mut d.max_acceleration)?;
+        set(&mut t, "max_jerk", &mut d.max_jerk)?;
         set(&mut t, "control_rate_hz", &mut d.control_rate_hz)?;
-        if let Some(v) = t.opt_f64("clamp_swap_s")? {
-            d.clamp_swap_s =
-                check_range(&t, "clamp_swap_s", v, CLAMP_SWAP_S.0, CLAMP_SWAP_S.1, " s")?;
-        }
+        set(&mut t, "clamp_swap_s", &mut d.clamp_swap_s)?;
         set(&mut t, "tracking_sigma", &mut d.tracking_sigma)?;
         t.finish()?;
     }
@@ -347,7 +315,10 @@ fn library_error(doc: &Doc, e: ClimbError) -> FormatError {
     located(|f| doc.line_of_field(f), doc.origin(), e)
 }
 
+/// What a climb of `structure` by this scenario's robot needs before it runs: the structure
+/// through the rings, the recorded commands within their bound.
 fn check_record(s: &ClimbScenario, structure: &Structure, _doc: &Doc) -> Result<(), ClimbError> {
+    s.robot.check_structure(structure)?;
     if !s.config.record {
         return Ok(());
     }
@@ -362,10 +333,14 @@ impl ClimbScenario {
         located(|f| self.lines.line_of(f), self.lines.origin(), e)
     }
 
-    /// Checks that a recorded climb of `structure` (this scenario's, or one given
-    /// separately) stays within [`stewart_climb::config::MAX_RECORDED_COMMANDS`], naming
+    /// Checks that `structure` (this scenario's, or one given separately) passes through
+    /// the robot's rings ([`stewart_climb::Robot::check_structure`]) and that a recorded
+    /// climb of it stays within [`stewart_climb::config::MAX_RECORDED_COMMANDS`], naming
     /// the scenario's field that makes it too large.
     pub fn check_structure(&self, structure: &Structure) -> Result<()> {
+        self.robot
+            .check_structure(structure)
+            .map_err(|e| self.error(e))?;
         if !self.config.record {
             return Ok(());
         }
@@ -442,9 +417,15 @@ mod tests {
             "{e}"
         );
         let e = err(&format!("{PIPE}[ring]\ninner_radius = -1\n"));
-        assert_eq!(e, "s.toml: line 6: ring.inner_radius = -1 must be > 0");
+        assert_eq!(
+            e,
+            "s.toml: line 6: ring.inner_radius = -1 must be a finite number in (0, 2] m"
+        );
         let e = err(&format!("{PIPE}[sensors]\nnoise_sigma = -3.0\n"));
-        assert_eq!(e, "s.toml: line 6: sensors.noise_sigma = -3 must be >= 0");
+        assert_eq!(
+            e,
+            "s.toml: line 6: sensors.noise_sigma = -3 must be a finite number in [0, 0.05] m"
+        );
         let e = err(&format!("{PIPE}[climb]\nn_cycles = 99999999999\n"));
         assert!(
             e.contains("line 6: climb.n_cycles = 99999999999 must be in 1..=1000000"),

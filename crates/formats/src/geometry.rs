@@ -13,9 +13,10 @@
 //! ```
 
 use crate::error::Result;
-use crate::reader::{check_range, range_message, Doc, Section};
+use crate::reader::{check_param, check_range, range_message, Doc, Section};
 use crate::text::read_text_capped;
 use std::path::Path;
+use stewart_kinematics::param::geometry::{LEG_RADIUS, MAX_JOINT_ANGLE_DEG};
 use stewart_kinematics::{DesignLimits, Geometry, GeometryError, HexRings, LegLimits, Vector3};
 
 /// Largest geometry file read, bytes (1 MiB; a geometry is a few hundred bytes).
@@ -26,9 +27,6 @@ pub const RING_RADIUS_M: (f64, f64) = (1e-4, stewart_kinematics::MAX_SIZE);
 /// Range of the `[rings]` half-angles, degrees: a joint pair is at least 0.2° wide and
 /// neighbouring pairs at least 0.2° apart.
 pub const HALF_ANGLE_DEG: (f64, f64) = (0.1, 59.9);
-/// Range of `[actuators] max_joint_angle_deg`: the half-angle of the joints' cone,
-/// degrees.
-pub const JOINT_ANGLE_DEG: (f64, f64) = (0.1, 180.0);
 
 /// Parses a geometry file: the geometry keys at the top level, or a scenario whose
 /// `[robot]` holds them (the rest of the scenario is read and checked as the scenario it
@@ -67,18 +65,11 @@ pub(crate) fn read(s: &mut Section<'_>) -> Result<Geometry> {
             let min = a.opt_f64("min_length")?;
             let max = a.opt_f64("max_length")?;
             if let Some(v) = a.opt_f64("max_joint_angle_deg")? {
-                check_range(
-                    &a,
-                    "max_joint_angle_deg",
-                    v,
-                    JOINT_ANGLE_DEG.0,
-                    JOINT_ANGLE_DEG.1,
-                    " degrees",
-                )?;
+                check_param(&a, "max_joint_angle_deg", &MAX_JOINT_ANGLE_DEG, v)?;
                 design.max_joint_angle = Some(v.to_radians());
             }
             if let Some(v) = a.opt_f64("leg_radius")? {
-                check_range(&a, "leg_radius", v, 0.0, stewart_kinematics::MAX_SIZE, " m")?;
+                check_param(&a, "leg_radius", &LEG_RADIUS, v)?;
                 design.leg_radius = Some(v);
             }
             let at = a.line();

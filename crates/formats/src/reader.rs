@@ -697,6 +697,19 @@ pub(crate) fn check_range(
     }
 }
 
+/// Checks `value` of `key` in `s` through its declared parameter, naming the field as the
+/// file writes it, at its line.
+pub(crate) fn check_param(
+    s: &Section<'_>,
+    key: &str,
+    param: &stewart_kinematics::param::Param,
+    value: f64,
+) -> Result<f64> {
+    param
+        .check_as(&s.field(key), value)
+        .map_err(|e| s.error_at(key, e.to_string()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -184,7 +184,7 @@ mod tests {
     fn errors_name_the_key_as_written_at_its_line() {
         assert_eq!(
             err("kind = \"straight\"\nlength = 5.0\nradius = -0.2\n"),
-            "t.toml: line 3: radius = -0.2 must be > 0"
+            "t.toml: line 3: radius = -0.2 must be a finite number in (0, 2] m"
         );
         assert!(err("kind = \"cone\"\n").contains("line 1: kind = \"cone\" must be one of"));
         assert!(err("kind = 'straight'\nlength = 3\n").contains("missing key radius"));
@@ -200,7 +200,7 @@ mod tests {
         );
         let e = err("kind = 'straight'\nlength = 1e300\nradius = 0.2\n");
         assert!(
-            e.contains("line 2: length = 1e300 must be in (0, 10000]"),
+            e.contains("line 2: length = 1e300 must be a finite number in (0, 10000] m"),
             "{e}"
         );
     }

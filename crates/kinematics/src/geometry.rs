@@ -87,26 +87,20 @@ pub struct DesignLimits {
 }
 
 impl DesignLimits {
-    /// Checks the values: a joint angle in (0, π] and a finite leg radius ≥ 0 up to
-    /// [`MAX_SIZE`].
+    /// Checks the values through their declared ranges
+    /// ([`crate::param::geometry::MAX_JOINT_ANGLE_DEG`], [`crate::param::geometry::LEG_RADIUS`]).
     pub fn validate(&self) -> Result<(), GeometryError> {
+        use crate::param::geometry::{LEG_RADIUS, MAX_JOINT_ANGLE_DEG};
+        let out = |e: crate::param::OutOfRange| GeometryError::Invalid {
+            field: e.field,
+            value: e.value,
+            why: e.requirement,
+        };
         if let Some(a) = self.max_joint_angle {
-            if !(a > 0.0 && a <= std::f64::consts::PI) {
-                return Err(GeometryError::Invalid {
-                    field: "actuators.max_joint_angle_deg".into(),
-                    value: a.to_degrees(),
-                    why: "must lie in (0, 180] degrees".into(),
-                });
-            }
+            MAX_JOINT_ANGLE_DEG.check(a.to_degrees()).map_err(out)?;
         }
         if let Some(r) = self.leg_radius {
-            if !(r.is_finite() && (0.0..=MAX_SIZE).contains(&r)) {
-                return Err(GeometryError::Invalid {
-                    field: "actuators.leg_radius".into(),
-                    value: r,
-                    why: format!("must be a finite number in [0, {MAX_SIZE:e}] m"),
-                });
-            }
+            LEG_RADIUS.check(r).map_err(out)?;
         }
         Ok(())
     }

@@ -37,6 +37,7 @@ pub mod fmt;
 mod geometry;
 mod ik;
 mod jacobian;
+pub mod param;
 pub mod pose;
 pub mod reach;
 pub mod rows;

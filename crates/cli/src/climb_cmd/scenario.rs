@@ -54,6 +54,13 @@ pub fn load_structure(path: &Path) -> CliResult<Structure> {
 /// The structure to climb, once the run's size is known to fit
 /// (`ClimbScenario::check_structure`).
 pub fn checked_structure(loaded: &Loaded) -> CliResult<Structure> {
+    if loaded.structure_origin != loaded.file.lines.origin() {
+        // A `--structure` file: its own name on the error of a structure that does not fit.
+        loaded
+            .robot
+            .check_structure(&loaded.structure)
+            .map_err(|e| CliError::input(format!("{}: {e}", loaded.structure_origin)))?;
+    }
     let mut file = loaded.file.clone();
     file.config = loaded.config.clone();
     file.check_structure(&loaded.structure)

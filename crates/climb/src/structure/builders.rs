@@ -2,7 +2,8 @@
 //! generator), and the contract's `polyline` form.
 
 use super::{Bark, Centerline, CubicSpline, Narrowing, RadiusProfile, Structure};
-use crate::error::{finite, in_range, non_negative, positive, ClimbError};
+use crate::error::ClimbError;
+use crate::params::*;
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -16,8 +17,8 @@ impl Structure {
     /// assert_eq!(pipe.length(), 15.0);
     /// ```
     pub fn straight(length: f64, radius: f64) -> Result<Structure, ClimbError> {
-        positive("structure.length", length)?;
-        positive("structure.radius", radius)?;
+        STRUCTURE_LENGTH.check(length)?;
+        STRUCTURE_RADIUS.check(radius)?;
         Structure::new(
             Centerline::Straight { length },
             RadiusProfile::Constant(radius),
@@ -34,11 +35,11 @@ impl Structure {
         lead_out: f64,
         radius: f64,
     ) -> Result<Structure, ClimbError> {
-        non_negative("structure.lead_in", lead_in)?;
-        positive("structure.bend_radius", bend_radius)?;
-        in_range("structure.angle_deg", angle_deg, 0.0, 180.0)?;
-        non_negative("structure.lead_out", lead_out)?;
-        positive("structure.radius", radius)?;
+        STRUCTURE_LEAD.check_as("structure.lead_in", lead_in)?;
+        STRUCTURE_BEND_RADIUS.check(bend_radius)?;
+        STRUCTURE_ANGLE_DEG.check(angle_deg)?;
+        STRUCTURE_LEAD.check_as("structure.lead_out", lead_out)?;
+        STRUCTURE_RADIUS.check(radius)?;
         let c = Centerline::Elbow {
             lead_in,
             bend_radius,
@@ -57,10 +58,10 @@ impl Structure {
         length: f64,
         radius: f64,
     ) -> Result<Structure, ClimbError> {
-        positive("structure.helix_radius", helix_radius)?;
-        positive("structure.pitch", pitch)?;
-        positive("structure.length", length)?;
-        positive("structure.radius", radius)?;
+        STRUCTURE_HELIX_RADIUS.check(helix_radius)?;
+        STRUCTURE_PITCH.check(pitch)?;
+        STRUCTURE_LENGTH.check(length)?;
+        STRUCTURE_RADIUS.check(radius)?;
         if pitch <= 2.0 * radius {
             return Err(ClimbError::param(
                 "structure.pitch",
@@ -93,7 +94,7 @@ impl Structure {
         }
         for (k, p) in points.iter().enumerate() {
             for (c, name) in p.iter().zip(["x", "y", "z"]) {
-                finite(&format!("structure.centerline[{k}].{name}"), *c)?;
+                STRUCTURE_COORDINATE.check_as(&format!("structure.centerline[{k}].{name}"), *c)?;
             }
         }
         for w in points.windows(2).enumerate() {
@@ -111,10 +112,10 @@ impl Structure {
             )
         })?;
         let radius = match radii {
-            [r] => RadiusProfile::Constant(positive("structure.radius", *r)?),
+            [r] => RadiusProfile::Constant(STRUCTURE_RADIUS.check(*r)?),
             rs if rs.len() == points.len() => {
                 for (k, r) in rs.iter().enumerate() {
-                    positive(&format!("structure.radii[{k}]"), *r)?;
+                    STRUCTURE_RADIUS.check_as(&format!("structure.radii[{k}]"), *r)?;
                 }
                 RadiusProfile::from_knots(spline.knots(), rs).ok_or_else(|| {
                     ClimbError::invalid("structure.radii", "cannot interpolate the radii")
@@ -205,7 +206,7 @@ impl Structure {
 }
 
 fn bark_from(rms: f64, seed: u64) -> Result<Bark, ClimbError> {
-    in_range("structure.roughness_rms", rms, 0.0, 0.05)?;
+    STRUCTURE_ROUGHNESS_RMS.check(rms)?;
     if rms == 0.0 {
         return Ok(Bark::smooth());
     }
@@ -270,19 +271,14 @@ impl Default for PalmParams {
 impl PalmParams {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), ClimbError> {
-        in_range("structure.height", self.height, 2.0, 100.0)?;
-        in_range("structure.diameter", self.diameter, 0.02, 5.0)?;
-        in_range("structure.taper", self.taper, 0.0, 0.9)?;
-        in_range("structure.lean_deg", self.lean_deg, 0.0, 80.0)?;
-        finite("structure.lean_azimuth_deg", self.lean_azimuth_deg)?;
-        in_range("structure.sweep_amplitude", self.sweep_amplitude, 0.0, 10.0)?;
-        in_range(
-            "structure.sweep_wavelength",
-            self.sweep_wavelength,
-            0.5,
-            1000.0,
-        )?;
-        positive("structure.min_bend_radius", self.min_bend_radius)?;
+        PALM_HEIGHT.check(self.height)?;
+        PALM_DIAMETER.check(self.diameter)?;
+        PALM_TAPER.check(self.taper)?;
+        PALM_LEAN_DEG.check(self.lean_deg)?;
+        PALM_LEAN_AZIMUTH_DEG.check(self.lean_azimuth_deg)?;
+        PALM_SWEEP_AMPLITUDE.check(self.sweep_amplitude)?;
+        PALM_SWEEP_WAVELENGTH.check(self.sweep_wavelength)?;
+        PALM_MIN_BEND_RADIUS.check(self.min_bend_radius)?;
         if self.min_bend_radius <= self.diameter {
             return Err(ClimbError::param(
                 "structure.min_bend_radius",
@@ -297,8 +293,8 @@ impl PalmParams {
                 "must be <= 1000",
             ));
         }
-        in_range("structure.narrowing_depth", self.narrowing_depth, 0.0, 0.5)?;
-        in_range("structure.roughness_rms", self.roughness_rms, 0.0, 0.05)?;
+        PALM_NARROWING_DEPTH.check(self.narrowing_depth)?;
+        STRUCTURE_ROUGHNESS_RMS.check(self.roughness_rms)?;
         Ok(())
     }
 

@@ -138,14 +138,28 @@ impl Centerline {
     }
 
     /// Smallest radius of curvature over the curve's own part, sampled every `step` metres of
-    /// parameter (infinite for a straight curve).
+    /// parameter (infinite for a straight curve). A curve that stops or turns back on itself
+    /// between two samples (its speed zero, or its tangent reversed: a cusp, where the
+    /// curvature formula sees a straight line) has a bend radius of 0.
     pub fn min_bend_radius(&self, step: f64) -> f64 {
         let end = self.param_end();
         let n = ((end / step.max(1e-3)).ceil() as usize).clamp(1, 1_000_000);
-        (0..=n)
-            .map(|k| self.curvature(end * k as f64 / n as f64))
-            .fold(0.0_f64, f64::max)
-            .recip()
+        let mut curvature = 0.0_f64;
+        let mut last_tangent: Option<Vector3<f64>> = None;
+        for k in 0..=n {
+            let c = self.eval(end * k as f64 / n as f64);
+            let speed = c.d1.norm();
+            if speed.is_nan() || speed <= 1e-12 {
+                return 0.0;
+            }
+            let tangent = c.d1 / speed;
+            if last_tangent.is_some_and(|t| t.dot(&tangent) <= 0.0) {
+                return 0.0;
+            }
+            last_tangent = Some(tangent);
+            curvature = curvature.max(c.d1.cross(&c.d2).norm() / (speed * speed * speed));
+        }
+        curvature.recip()
     }
 }
 
