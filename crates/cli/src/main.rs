@@ -96,20 +96,72 @@ fn report_panics_in_one_line() {
     }));
 }
 
+/// The usage lines of the (sub)command that `args` name, `Usage: stewart fk [OPTIONS]`:
+/// each argument that names a subcommand of the command reached so far descends into it.
+fn usage_of(args: &[std::ffi::OsString]) -> String {
+    use clap::CommandFactory;
+    let mut cmd = Cli::command();
+    cmd.build();
+    let mut at = &cmd;
+    for a in args.iter().skip(1).filter_map(|a| a.to_str()) {
+        if let Some(sub) = at.find_subcommand(a) {
+            at = sub;
+        }
+    }
+    // `build` gave every subcommand its full name (`stewart fk`).
+    at.clone().render_usage().to_string()
+}
+
+/// clap's usage error as one `error:` line with its tips, the usage lines of the command
+/// (added where clap leaves them out, as for `--lengths` given no value) and the pointer
+/// to `--help`.
+fn usage_error(e: &clap::Error, args: &[std::ffi::OsString]) -> String {
+    let text = e.render().to_string();
+    if text.contains("Usage:") {
+        return text;
+    }
+    let usage = usage_of(args);
+    match text.find("\nFor more information") {
+        Some(at) => format!("{}\n{}\n{}", &text[..at], usage.trim_end(), &text[at..]),
+        None => format!("{}\n{}\n", text.trim_end(), usage.trim_end()),
+    }
+}
+
+/// `--help` and `--version`, printed on standard output by the program itself, so that a
+/// failed write (a closed standard output, a full disk) is exit code 74 as for any
+/// other output. In colour on a terminal, as clap would print them.
+fn print_help_or_version(e: &clap::Error) -> ExitCode {
+    use std::io::IsTerminal;
+    let styled = e.render();
+    let colour = std::io::stdout().is_terminal()
+        && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+        && std::env::var_os("TERM").is_none_or(|t| t != "dumb");
+    let text = if colour {
+        styled.ansi().to_string()
+    } else {
+        styled.to_string()
+    };
+    match output::print(&text) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
 fn main() -> ExitCode {
     restore_sigpipe();
     ignore_sigxfsz();
     report_panics_in_one_line();
     output::install_signal_cleanup();
-    let cli = match Cli::try_parse() {
+    let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
             return match e.kind() {
-                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
-                    let _ = e.print();
-                    ExitCode::SUCCESS
-                }
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => print_help_or_version(&e),
                 ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
                     // `stewart`, `stewart export`: name what is missing, then the help.
                     eprintln!("error: a subcommand is required\n\n{}", e.render());
@@ -117,7 +169,7 @@ fn main() -> ExitCode {
                 }
                 _ => {
                     // clap's whole usage error: the `error:` line, what was expected, usage.
-                    eprint!("{}", e.render());
+                    eprint!("{}", usage_error(&e, &args));
                     ExitCode::from(2)
                 }
             };
@@ -132,7 +184,8 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench_cmd::run(&a),
         Command::Workspace(a) => workspace_cmd::run(&a),
     };
-    match result {
+    // Whatever is still buffered for standard output must reach it too.
+    match result.and_then(|()| output::flush_stdout()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");

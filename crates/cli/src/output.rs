@@ -445,14 +445,80 @@ impl Drop for AtomicFile {
     }
 }
 
+/// Set before `main` when the process was started with its standard output closed
+/// (`stewart fk ... >&-`).
+static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Notes whether descriptor 1 is closed. This must run before the standard library's
+/// start-up, which opens `/dev/null` on a closed descriptor 0, 1 or 2 (so that no file the
+/// run opens takes its number) and leaves no trace of having done so; hence a constructor
+/// in `.init_array`, which the loader runs before the runtime. (Elsewhere than on Linux a
+/// closed standard output reads as `/dev/null`.)
+#[cfg(any(target_os = "linux", target_os = "android"))]
+extern "C" fn note_closed_stdout() {
+    // SAFETY: F_GETFD on a descriptor number only queries it; -1 means EBADF here.
+    if unsafe { libc::fcntl(1, libc::F_GETFD) } == -1 {
+        STDOUT_CLOSED.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
+#[cfg(any(target_os = "linux", target_os = "android"))]
+#[used]
+#[link_section = ".init_array"]
+static NOTE_CLOSED_STDOUT: extern "C" fn() = note_closed_stdout;
+
+/// Standard output, locked, refusing every write (`EBADF`) when it was closed at
+/// start-up (the standard library takes a write to a closed standard output as a
+/// success: `EBADF` is ignored).
+pub struct Stdout(std::io::StdoutLock<'static>);
+
+/// Standard output for printing results: see [`Stdout`]. Its errors become output
+/// errors (exit code 74) through [`stdout_error`].
+pub fn stdout() -> Stdout {
+    Stdout(std::io::stdout().lock())
+}
+
+fn closed_stdout() -> std::io::Result<()> {
+    if STDOUT_CLOSED.load(std::sync::atomic::Ordering::Relaxed) {
+        #[cfg(unix)]
+        return Err(std::io::Error::from_raw_os_error(libc::EBADF));
+        #[cfg(not(unix))]
+        return Err(std::io::Error::other("standard output is closed"));
+    }
+    Ok(())
+}
+
+impl Write for Stdout {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        closed_stdout()?;
+        self.0.write(buf)
+    }
+
+    fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
+        closed_stdout()?;
+        self.0.write_all(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        closed_stdout()?;
+        self.0.flush()
+    }
+}
+
 /// Writes `text` to standard output and flushes it. A failed or short write (a full disk
 /// behind a redirection, a closed descriptor) is an output error (exit code 74); a closed
 /// pipe ends the process quietly through SIGPIPE before an error can be seen.
 pub fn print(text: &str) -> CliResult<()> {
-    let mut out = std::io::stdout().lock();
+    let mut out = stdout();
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())
         .map_err(stdout_error)
+}
+
+/// Flushes whatever is still buffered for standard output at the end of a run; an output
+/// error if that fails. (Closed at start-up and never written to, it is no error.)
+pub fn flush_stdout() -> CliResult<()> {
+    std::io::stdout().flush().map_err(stdout_error)
 }
 
 /// The error of a failed write to standard output.

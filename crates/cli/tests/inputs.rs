@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{one_line_error, stewart, toml_file};
+use common::{one_line_error, stewart, toml_file, usage_error};
 use proptest::prelude::*;
 use std::fs;
 
@@ -463,5 +463,49 @@ proptest! {
             }
             other => prop_assert!(false, "exit {:?}: {}", other, err),
         }
+    }
+}
+
+#[test]
+fn a_missing_value_shows_the_usage_of_its_own_subcommand() {
+    // clap leaves the usage out of this one; the program adds the subcommand's own.
+    for (args, usage) in [
+        (vec!["fk", "--lengths"], "Usage: stewart fk [OPTIONS]"),
+        (vec!["ik", "--pose"], "Usage: stewart ik [OPTIONS]"),
+        (
+            vec!["climb", "serve", "--listen"],
+            "Usage: stewart climb serve [OPTIONS]",
+        ),
+    ] {
+        let err = usage_error(stewart().args(&args), "a value is required");
+        assert!(err.contains(usage), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn every_malformed_address_is_bad_input() {
+    for (args, needle) in [
+        (
+            vec!["climb", "robot", "--connect", "nonsense"],
+            "--connect = \"nonsense\" must be HOST:PORT",
+        ),
+        (
+            vec!["climb", "robot", "--connect", "127.0.0.1:0"],
+            "--connect = \"127.0.0.1:0\" must be HOST:PORT",
+        ),
+        (
+            vec!["climb", "robot", "--connect", "bad-.org:80"],
+            "must be HOST:PORT",
+        ),
+        (
+            vec!["climb", "serve", "--listen", "nonsense"],
+            "--listen = \"nonsense\" must be IP:PORT",
+        ),
+        (
+            vec!["climb", "serve", "--listen", "localhost:7000"],
+            "must be IP:PORT",
+        ),
+    ] {
+        one_line_error(stewart().args(&args), 2, needle);
     }
 }

@@ -13,24 +13,45 @@ use std::process::{Command as Process, Stdio};
 /// Exit code of an output that could not be written (`EX_IOERR`).
 const EXIT_OUTPUT: i32 = 74;
 
-/// Runs `args` with stdout on /dev/full and asserts exit code 74 with one `error:` line.
-fn fails_on_full_stdout(args: &[&str]) {
-    let full = fs::OpenOptions::new()
-        .write(true)
-        .open("/dev/full")
-        .unwrap();
-    let out = Process::new(assert_cmd::cargo::cargo_bin("stewart"))
-        .args(args)
-        .stdout(full)
-        .output()
-        .unwrap();
+/// How standard output is made unwritable.
+#[derive(Clone, Copy, Debug)]
+enum Unwritable {
+    /// On /dev/full: every write fails with ENOSPC.
+    Full,
+    /// Closed before the program starts (`>&-`): every write would fail with EBADF.
+    Closed,
+}
+
+/// Runs `args` with an unwritable stdout and asserts exit code 74 with one `error:` line.
+fn fails_on_unwritable_stdout(args: &[&str], how: Unwritable) {
+    let bin = assert_cmd::cargo::cargo_bin("stewart");
+    let out = match how {
+        Unwritable::Full => {
+            let full = fs::OpenOptions::new()
+                .write(true)
+                .open("/dev/full")
+                .unwrap();
+            Process::new(bin).args(args).stdout(full).output().unwrap()
+        }
+        Unwritable::Closed => Process::new("sh")
+            .arg("-c")
+            .arg("exec \"$0\" \"$@\" >&-")
+            .arg(bin)
+            .args(args)
+            .output()
+            .unwrap(),
+    };
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(EXIT_OUTPUT), "{args:?}: {err}");
+    assert_eq!(
+        out.status.code(),
+        Some(EXIT_OUTPUT),
+        "{how:?} {args:?}: {err}"
+    );
     let lines: Vec<&str> = err.lines().collect();
-    assert_eq!(lines.len(), 1, "{args:?}: one line: {err}");
+    assert_eq!(lines.len(), 1, "{how:?} {args:?}: one line: {err}");
     assert!(
         lines[0].starts_with("error: cannot write to standard output"),
-        "{args:?}: {err}"
+        "{how:?} {args:?}: {err}"
     );
 }
 
@@ -64,9 +85,28 @@ fn a_full_stdout_is_exit_74_for_every_command() {
         vec!["suspension", "--duration", "0.5"],
         vec!["suspension", "compare", "--duration", "0.5", "--json"],
         vec!["bench", "--poses", "20", "--json"],
+        vec!["--help"],
+        vec!["--version"],
+        vec!["fk", "--help"],
     ] {
-        fails_on_full_stdout(&args);
+        fails_on_unwritable_stdout(&args, Unwritable::Full);
+        fails_on_unwritable_stdout(&args, Unwritable::Closed);
     }
+}
+
+#[test]
+fn a_closed_stdout_is_not_taken_for_dev_null() {
+    // /dev/null itself is a fine standard output.
+    let null = fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/null")
+        .unwrap();
+    let out = Process::new(assert_cmd::cargo::cargo_bin("stewart"))
+        .args(["ik", "--pose", "0,0,0.6,0,0,0"])
+        .stdout(null)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! `stewart climb robot --connect ADDR [--scenario S] --out DIR`: the simulated robot on
 //! the wire, with faults injected on request.
 
-use super::wire::{send_line, spawn_reader, Incoming};
+use super::wire::{check_connect_address, send_line, spawn_reader, Incoming};
 use super::{climb_error, finish, load_run, RunArgs, FILES};
 use crate::error::{CliError, CliResult};
 use crate::output;
@@ -115,6 +115,7 @@ fn faults(a: &RobotArgs) -> CliResult<Faults> {
 
 /// Runs `stewart climb robot`.
 pub fn run(a: &RobotArgs) -> CliResult {
+    check_connect_address("--connect", &a.connect)?;
     let drop = probability("drop-frames", a.drop_frames)?;
     let dup = probability("duplicate-frames", a.duplicate_frames)?;
     let late = probability("late-frames", a.late_frames)?;
@@ -142,7 +143,7 @@ pub fn run(a: &RobotArgs) -> CliResult {
         stream
             .try_clone()
             .map_err(|e| CliError::compute(format!("{}: {e}", a.connect)))?,
-    );
+    )?;
     let mut w = std::io::BufWriter::new(stream);
     let lost =
         |e: std::io::Error| CliError::compute(format!("connection to the controller lost: {e}"));

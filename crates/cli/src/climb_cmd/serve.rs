@@ -1,12 +1,13 @@
 //! `stewart climb serve (--listen ADDR | --stdio)`: the on-line controller, serving one
 //! robot at a time over the protocol of docs/protocol.md.
 
-use super::wire::{send_line, spawn_reader, Incoming};
+use super::wire::{parse_listen_address, send_line, spawn_reader, Incoming};
 use crate::error::{CliError, CliResult};
+use crate::output;
 use crossbeam_channel::{Receiver, RecvTimeoutError};
 use std::collections::VecDeque;
 use std::io::Write;
-use std::net::{IpAddr, SocketAddr, TcpListener};
+use std::net::{IpAddr, TcpListener};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use stewart_climb::controller::{Controller, Link, LinkError};
@@ -63,16 +64,10 @@ pub fn run(a: &ServeArgs) -> CliResult {
     };
     let timeout = Duration::from_millis(a.frame_timeout_ms);
     if a.stdio {
-        let rx = spawn_reader(std::io::stdin());
-        let mut out = std::io::stdout();
-        let line = session(rx, &mut out, token.as_deref(), timeout);
-        note(&line);
-        return Ok(());
+        return serve_stdio(token.as_deref(), timeout);
     }
     let addr = a.listen.as_deref().unwrap_or("127.0.0.1:0");
-    let sock: SocketAddr = addr
-        .parse()
-        .map_err(|_| CliError::input(format!("--listen = {addr} is not an address host:port")))?;
+    let sock = parse_listen_address("--listen", addr)?;
     if !is_loopback(sock.ip()) && token.is_none() {
         return Err(CliError::input(format!(
             "--listen = {addr} is not a loopback address: --token-file is required"
@@ -96,7 +91,7 @@ pub fn run(a: &ServeArgs) -> CliResult {
         let Ok(read) = stream.try_clone() else {
             continue;
         };
-        let rx = spawn_reader(read);
+        let rx = spawn_reader(read)?;
         let mut w = stream;
         let line = session(rx, &mut w, token.as_deref(), timeout);
         note(&format!("{peer}: {line}"));
@@ -104,6 +99,51 @@ pub fn run(a: &ServeArgs) -> CliResult {
         if a.once {
             return Ok(());
         }
+    }
+}
+
+/// `--stdio`: one robot on standard input and output. Standard output closed at the
+/// start, or a write to it that failed, is an output error (exit code 74).
+fn serve_stdio(token: Option<&str>, timeout: Duration) -> CliResult {
+    let mut out = Watched {
+        out: output::stdout(),
+        failed: None,
+    };
+    out.flush().map_err(output::stdout_error)?;
+    let rx = spawn_reader(std::io::stdin())?;
+    let line = session(rx, &mut out, token, timeout);
+    note(&line);
+    match out.failed {
+        Some(e) => Err(output::stdout_error(e)),
+        None => Ok(()),
+    }
+}
+
+/// Standard output that keeps the first error of a write or flush.
+struct Watched {
+    out: output::Stdout,
+    failed: Option<std::io::Error>,
+}
+
+impl Watched {
+    fn keep<T>(&mut self, r: std::io::Result<T>) -> std::io::Result<T> {
+        r.map_err(|e| {
+            let copy = std::io::Error::new(e.kind(), e.to_string());
+            self.failed.get_or_insert(e);
+            copy
+        })
+    }
+}
+
+impl Write for Watched {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let r = self.out.write(buf);
+        self.keep(r)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        let r = self.out.flush();
+        self.keep(r)
     }
 }
 

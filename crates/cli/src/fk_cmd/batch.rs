@@ -44,6 +44,32 @@ const LISTED_FAILURES: usize = 100;
 /// Columns of a `.npy` output row: `row, mode` (with `--method all`) and the pose's.
 const NPY_POSE_COLS: usize = 13;
 
+/// The most worker threads of a batch (`--threads`); the default, one per core, is cut
+/// to it too.
+pub const MAX_THREADS: usize = 256;
+
+/// The number of worker threads: `--threads` when given (1..=[`MAX_THREADS`]), else one
+/// per core.
+fn threads(given: Option<usize>) -> CliResult<usize> {
+    match given {
+        Some(n) if !(1..=MAX_THREADS).contains(&n) => Err(CliError::input(format!(
+            "--threads = {n} must be in 1..={MAX_THREADS}"
+        ))),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(MAX_THREADS)),
+    }
+}
+
+/// The error of a thread that could not be started (the system's limit of threads or of
+/// memory reached).
+fn spawn_error(what: &str, e: std::io::Error) -> CliError {
+    CliError::compute(format!(
+        "cannot start {what}: {e} (the system's limit of threads or memory; try fewer --threads)"
+    ))
+}
+
 /// Blocks that exist at once for `workers` workers: one per worker, one being read, one
 /// queued and one being written.
 fn in_flight(workers: usize) -> usize {
@@ -661,7 +687,7 @@ enum Sink {
     },
     /// CSV or the JSON document on standard output; its head is written with the first
     /// rows (or at the end), so that input refused before any row leaves stdout empty.
-    Stdout(std::io::StdoutLock<'static>, Option<String>),
+    Stdout(crate::output::Stdout, Option<String>),
 }
 
 fn file_error(path: &Path, e: std::io::Error) -> CliError {
@@ -677,7 +703,7 @@ impl Sink {
         cols: usize,
     ) -> CliResult<Sink> {
         let Some(path) = &args.out else {
-            let out = std::io::stdout().lock();
+            let out = crate::output::stdout();
             let head = if kind == OutKind::Json {
                 "{\n  \"poses\": ["
             } else {
@@ -828,6 +854,51 @@ fn write_in_order(
     Ok(t)
 }
 
+/// What every worker thread is given.
+#[derive(Clone, Copy)]
+struct WorkerSetup<'a> {
+    g: &'a Geometry,
+    method: Method,
+    out: OutKind,
+    format: Format,
+    origin: &'a str,
+    first_guess: Isometry3<f64>,
+    constraint: Option<&'a fk::ConstraintFk>,
+    chunk: usize,
+}
+
+/// One worker thread: solves the blocks of `work` and hands them to `done` until either
+/// queue ends.
+fn work_loop(setup: WorkerSetup<'_>, work: Receiver<Block>, done: Sender<Block>) {
+    let opts = fk::NewtonOptions::default();
+    let each = setup
+        .constraint
+        .map(|m| move |l: &[f64; 6], guess: &Isometry3<f64>| m.solve(l, guess, &opts));
+    let solver = match &each {
+        Some(solve) => fk::BlockSolver::Each(solve),
+        None => fk::BlockSolver::Newton(opts),
+    };
+    let mut w = Worker {
+        g: setup.g,
+        method: setup.method,
+        out: setup.out,
+        format: setup.format,
+        origin: setup.origin,
+        first_guess: setup.first_guess,
+        solver,
+        batch: Vec::with_capacity(setup.chunk),
+        lines: Vec::with_capacity(setup.chunk),
+        solutions: Vec::with_capacity(setup.chunk),
+        modes: Vec::new(),
+    };
+    for mut b in work.iter() {
+        w.run(&mut b);
+        if done.send(b).is_err() {
+            return;
+        }
+    }
+}
+
 /// Runs `stewart fk --batch`.
 pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
     let started = Instant::now();
@@ -847,11 +918,7 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
         }
         None => g.home_pose(),
     };
-    let workers = match args.threads {
-        Some(0) => return Err(CliError::input("--threads: 0 must be at least 1")),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    let workers = threads(args.threads)?;
     let constraint = match args.method {
         Method::Constraints => {
             Some(fk::ConstraintFk::new(g).map_err(|e| CliError::input(format!("geometry: {e}")))?)
@@ -893,6 +960,25 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
     let (done_tx, done_rx) = bounded::<Block>(slots);
     let origin = src.origin.clone();
     let totals = std::thread::scope(|s| {
+        // The workers first: should one fail to start, the reader was never started and
+        // its end of the work queue is dropped with it, which ends the started workers.
+        let setup = WorkerSetup {
+            g,
+            method: args.method,
+            out: kind,
+            format,
+            origin: &origin,
+            first_guess,
+            constraint: constraint.as_ref(),
+            chunk,
+        };
+        for k in 0..workers {
+            let (work, done) = (work_rx.clone(), done_tx.clone());
+            std::thread::Builder::new()
+                .name(format!("fk-worker-{k}"))
+                .spawn_scoped(s, move || work_loop(setup, work, done))
+                .map_err(|e| spawn_error(&format!("worker thread {} of {workers}", k + 1), e))?;
+        }
         let reader = Reader {
             src,
             chunk,
@@ -900,40 +986,10 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
             work: work_tx,
             seq: 0,
         };
-        s.spawn(move || reader.run(format));
-        for _ in 0..workers {
-            let (work, done) = (work_rx.clone(), done_tx.clone());
-            let (origin, constraint) = (&origin, &constraint);
-            s.spawn(move || {
-                let opts = fk::NewtonOptions::default();
-                let each = constraint
-                    .as_ref()
-                    .map(|m| move |l: &[f64; 6], guess: &Isometry3<f64>| m.solve(l, guess, &opts));
-                let solver = match &each {
-                    Some(solve) => fk::BlockSolver::Each(solve),
-                    None => fk::BlockSolver::Newton(opts),
-                };
-                let mut w = Worker {
-                    g,
-                    method: args.method,
-                    out: kind,
-                    format,
-                    origin,
-                    first_guess,
-                    solver,
-                    batch: Vec::with_capacity(chunk),
-                    lines: Vec::with_capacity(chunk),
-                    solutions: Vec::with_capacity(chunk),
-                    modes: Vec::new(),
-                };
-                for mut b in work.iter() {
-                    w.run(&mut b);
-                    if done.send(b).is_err() {
-                        return;
-                    }
-                }
-            });
-        }
+        std::thread::Builder::new()
+            .name("fk-reader".into())
+            .spawn_scoped(s, move || reader.run(format))
+            .map_err(|e| spawn_error("the thread reading the batch", e))?;
         drop((done_tx, work_rx));
         write_in_order(&mut sink, done_rx, free_tx, slots)
     })?;
