@@ -171,7 +171,7 @@ fn bad_structure_values_name_file_field_and_value() {
     structure_error(
         &t,
         2,
-        &format!("error: {name}: line 3: radius = -0.2 must be > 0"),
+        &format!("error: {name}: line 3: radius = -0.2 must be a finite number in (0, 2] m"),
     );
     let t = toml_file("kind = \"straight\"\nlength = 5.0\nradius = 0.2\ncolour = \"red\"\n");
     structure_error(&t, 2, "colour");
@@ -211,7 +211,7 @@ fn joint_limits_from_the_scenario_bound_the_joint_angles() {
         .assert()
         .code(2)
         .stderr(predicate::eq(format!(
-            "error: {name}: line 6: joint_limits.universal_deg = 95 must be in [1, 90]\n"
+            "error: {name}: line 6: joint_limits.universal_deg = 95 must be a finite number in [1, 90] deg\n"
         )));
 }
 
@@ -225,7 +225,7 @@ fn bad_scenario_files_are_one_line_input_errors() {
         .assert()
         .code(2)
         .stderr(predicate::eq(format!(
-            "error: {name}: line 6: sensors.noise_sigma = -3 must be >= 0\n"
+            "error: {name}: line 6: sensors.noise_sigma = -3 must be a finite number in [0, 0.05] m\n"
         )));
     let s = toml_file(
         "[structure]\nkind = \"straight\"\nlength = 5.0\nradius = 0.2\n[climb]\ndelta = \"big\"\n",
@@ -250,7 +250,11 @@ fn bad_scenario_files_are_one_line_input_errors() {
 #[test]
 fn a_trunk_too_thick_for_the_rings_is_a_clean_failure() {
     let t = toml_file("kind = \"straight\"\nlength = 5.0\nradius = 0.34\n");
-    structure_error(&t, 1, "does not fit");
+    structure_error(
+        &t,
+        2,
+        "structure.radius = 0.34 with bark up to 0 m must be < ring.inner_radius = 0.33 m",
+    );
 }
 
 #[test]
@@ -623,10 +627,13 @@ fn replay_of_a_run_agrees_bit_for_bit() {
         assert!(rows.len() > 20, "{}", rows.len());
         for (field, d) in v["max_abs_difference"].as_object().unwrap() {
             let d = d.as_f64().unwrap();
-            if field.starts_with('c') || field == "delta_m" {
-                assert!(d <= 5.1e-6, "{field}: {d}");
-            } else {
+            let tol = &v["tolerance"][field];
+            if tol["why"].as_str().unwrap().contains("shortest round-trip") {
+                // Recomputed from values logged in full: exactly equal.
                 assert_eq!(d, 0.0, "{args:?} {field}");
+            } else {
+                // Recomputed from values logged rounded: within that rounding.
+                assert!(d <= tol["tolerance"].as_f64().unwrap(), "{field}: {d}");
             }
         }
     }
@@ -703,7 +710,7 @@ fn replay_refuses_bad_input() {
     one_line_error(
         stewart().args(["climb", "replay"]).arg(dir.path()),
         2,
-        "no column phase",
+        "where the climb writes phase",
     );
     std::fs::write(&path, text.replacen(",climb,", ",climbing,", 1)).unwrap();
     one_line_error(
@@ -823,12 +830,12 @@ fn an_installation_off_the_axis_is_corrected_and_bad_ones_are_refused() {
         (
             "ring1_offset_m",
             "[0.5, 0.0]",
-            "climb.ring1_offset_m = 0.5 must be in [-0.2, 0.2]",
+            "climb.ring1_offset_m = 0.5 must be a finite number in [-0.2, 0.2] m",
         ),
         (
             "ring2_tilt_deg",
             "[0.0, -25.0]",
-            "climb.ring2_tilt_deg = -25 must be in [-20, 20]",
+            "climb.ring2_tilt_deg = -25 must be a finite number in [-20, 20] deg",
         ),
         (
             "ring2_offset_m",
@@ -841,6 +848,89 @@ fn an_installation_off_the_axis_is_corrected_and_bad_ones_are_refused() {
             stewart().args(["climb", "--scenario"]).arg(bad.path()),
             2,
             needle,
+        );
+    }
+}
+
+/// `poses.csv` of `run` with `edit` applied to its lines (line 0 the header), copied
+/// into a fresh directory beside the run's other files.
+fn tampered(run: &std::path::Path, edit: impl Fn(&mut Vec<String>)) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for f in std::fs::read_dir(run).unwrap() {
+        let f = f.unwrap();
+        std::fs::copy(f.path(), dir.path().join(f.file_name())).unwrap();
+    }
+    let path = dir.path().join("poses.csv");
+    let mut lines: Vec<String> = std::fs::read_to_string(&path)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
+    edit(&mut lines);
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    dir
+}
+
+/// Sets the cell of column `name` on line `line` to `value(old)`.
+fn set_cell(lines: &mut [String], name: &str, line: usize, value: impl Fn(&str) -> String) {
+    let header: Vec<String> = lines[0].split(',').map(String::from).collect();
+    let col = column(&header, name);
+    let mut cells: Vec<String> = lines[line].split(',').map(String::from).collect();
+    cells[col] = value(&cells[col]);
+    lines[line] = cells.join(",");
+}
+
+#[test]
+fn replay_refuses_a_tampered_log_with_its_line_and_column() {
+    let run = climb_into(&["--scenario", "pipe"]);
+    let plus = |d: f64| move |v: &str| format!("{}", v.parse::<f64>().unwrap() + d);
+    // Values recomputed by the replay: a difference (exit 1) at the edited cell, or at
+    // the first value derived from it (ring 1's logged pose gives estimate_error_m).
+    for (name, column_named, edit) in [
+        ("s1_x_m", "s1_x_m", plus(1e-3)),
+        ("legs_condition", "legs_condition", plus(0.05)),
+        ("ring1_x", "estimate_error_m", plus(1e-3)),
+    ] {
+        let dir = tampered(run.path(), |l| set_cell(l, name, 6, &edit));
+        let (code, v, err) = replay_json(dir.path(), &[]);
+        assert_eq!(code, Some(1), "{name}: {err}");
+        assert_eq!(v["first_difference"]["line"], 7, "{name}: {v}");
+        assert_eq!(v["first_difference"]["field"], column_named, "{name}: {v}");
+    }
+    let dir = tampered(run.path(), |l| {
+        set_cell(l, "recovery", 6, |_| "shorten".into())
+    });
+    let (code, _, err) = replay_json(dir.path(), &[]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("line 7, column recovery"), "{err}");
+    // A log that is not one the climb writes: bad input (exit 2) at its line and column.
+    let nan = tampered(run.path(), |l| set_cell(l, "time_s", 6, |_| "NaN".into()));
+    let twice = tampered(run.path(), |l| {
+        let row = l[6].clone();
+        l.insert(6, row);
+    });
+    let renamed = tampered(run.path(), |l| l[0] = l[0].replacen("time_s", "time", 1));
+    for (dir, needle) in [
+        (&nan, "line 7, column time_s"),
+        (&twice, "line 8, column step"),
+        (&renamed, "line 1, column time_s"),
+    ] {
+        one_line_error(
+            stewart().args(["climb", "replay"]).arg(dir.path()),
+            2,
+            needle,
+        );
+    }
+    // A device in place of a file is refused before it is read.
+    #[cfg(unix)]
+    for name in ["poses.csv", "summary.json"] {
+        let dir = tampered(run.path(), |_| {});
+        std::fs::remove_file(dir.path().join(name)).unwrap();
+        std::os::unix::fs::symlink("/dev/zero", dir.path().join(name)).unwrap();
+        one_line_error(
+            stewart().args(["climb", "replay"]).arg(dir.path()),
+            2,
+            "not a regular file (a device)",
         );
     }
 }

@@ -103,6 +103,146 @@ pub struct ReplayedStep {
     /// Whether the forward kinematics of the encoder lengths failed (the last planned pose
     /// was used, as the controller does).
     pub fk_failed: bool,
+    /// The recovery action the replayed step is (`recentre`, `shorten`, `retract`), `None`
+    /// for a step of the algorithm or a refused one: a logged `recovery` differing from it
+    /// is a difference of the log.
+    pub recovery: Option<&'static str>,
+}
+
+/// The refusal in words, as the docs name it: `stroke_limit` (a leg would leave its
+/// stroke), `joint_limit`, `singular`, `degenerate prediction`.
+///
+/// ```
+/// use stewart_climb::planner::Refusal;
+/// use stewart_climb::replay::refusal_words;
+/// assert_eq!(refusal_words(Refusal::Stroke), "stroke_limit: a leg would leave its stroke");
+/// ```
+pub fn refusal_words(r: Refusal) -> &'static str {
+    match r {
+        Refusal::Stroke => "stroke_limit: a leg would leave its stroke",
+        Refusal::JointLimit => "joint_limit: a leg would lean beyond its joints' range",
+        Refusal::Singular => "singular: the move passes near a singularity",
+        Refusal::Degenerate => "degenerate prediction: eq. 7 undefined",
+    }
+}
+
+/// Where a log of steps leaves the order in which the controller reports them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderError {
+    /// Index of the offending step in the log (0-based).
+    pub index: usize,
+    /// The column at fault: `time_s`, `semicycle`, `step` or `moving_ring`.
+    pub column: &'static str,
+    /// What is wrong, in words.
+    pub message: String,
+}
+
+/// The keys of one logged step that fix its place in the climb.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepKey {
+    /// End of the step, s.
+    pub time: f64,
+    /// Semicycle (1-based).
+    pub semicycle: usize,
+    /// Step within the semicycle (1-based).
+    pub step: usize,
+    /// The ring that moved.
+    pub moving: Ring,
+}
+
+/// Checks that `steps` are in the controller's order: the first is semicycle 1's step 1;
+/// within a semicycle the steps are numbered 1, 2, 3, … and move the same ring; a new
+/// semicycle has a larger number and starts at step 1; `time` is finite and never
+/// decreases (it is logged to the millisecond, so two short steps may share one). A step
+/// logged twice, or out of its place, fails here.
+///
+/// ```
+/// use stewart_climb::replay::{check_order, StepKey};
+/// use stewart_climb::rings::Ring;
+/// let k = |time, semicycle, step| StepKey { time, semicycle, step, moving: Ring::Two };
+/// assert!(check_order(&[k(1.0, 1, 1), k(2.0, 1, 2)]).is_ok());
+/// let e = check_order(&[k(1.0, 1, 1), k(1.0, 1, 1)]).unwrap_err();
+/// assert_eq!((e.index, e.column), (1, "step"));
+/// ```
+pub fn check_order(steps: &[StepKey]) -> Result<(), OrderError> {
+    let fail = |index, column, message: String| {
+        Err(OrderError {
+            index,
+            column,
+            message,
+        })
+    };
+    let mut prev: Option<&StepKey> = None;
+    for (i, s) in steps.iter().enumerate() {
+        if !s.time.is_finite() {
+            return fail(i, "time_s", format!("{} is not a finite time", s.time));
+        }
+        let Some(p) = prev else {
+            if (s.semicycle, s.step) != (1, 1) {
+                return fail(
+                    i,
+                    "semicycle",
+                    format!(
+                        "the log starts at semicycle {} step {}, not at semicycle 1 step 1",
+                        s.semicycle, s.step
+                    ),
+                );
+            }
+            prev = Some(s);
+            continue;
+        };
+        if s.time < p.time {
+            return fail(
+                i,
+                "time_s",
+                format!("{} s is before the previous step's {} s", s.time, p.time),
+            );
+        }
+        if s.semicycle == p.semicycle {
+            if s.step != p.step + 1 {
+                return fail(
+                    i,
+                    "step",
+                    format!(
+                        "step {} of semicycle {} follows step {}, not step {}",
+                        s.step,
+                        s.semicycle,
+                        p.step,
+                        p.step + 1
+                    ),
+                );
+            }
+            if s.moving != p.moving {
+                return fail(
+                    i,
+                    "moving_ring",
+                    format!(
+                        "ring {} moves in semicycle {}, whose earlier steps moved ring {}",
+                        s.moving.number(),
+                        s.semicycle,
+                        p.moving.number()
+                    ),
+                );
+            }
+        } else if s.semicycle < p.semicycle {
+            return fail(
+                i,
+                "semicycle",
+                format!(
+                    "semicycle {} follows semicycle {}",
+                    s.semicycle, p.semicycle
+                ),
+            );
+        } else if s.step != 1 {
+            return fail(
+                i,
+                "step",
+                format!("semicycle {} starts at step {}, not 1", s.semicycle, s.step),
+            );
+        }
+        prev = Some(s);
+    }
+    Ok(())
 }
 
 /// Replays `steps` (in the order logged) on a planner built from `setup`; one answer per
@@ -148,11 +288,13 @@ pub fn replay(setup: &ControllerSetup, steps: &[LoggedStep]) -> Result<Vec<Repla
                 step: Some(p),
                 refusal: None,
                 fk_failed,
+                recovery: p.recovery.map(|a| a.name()),
             },
             Plan::Refuse(r) => ReplayedStep {
                 step: None,
                 refusal: Some(r),
                 fk_failed,
+                recovery: None,
             },
         };
         out.push(answer);

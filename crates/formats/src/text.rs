@@ -54,6 +54,14 @@ pub enum ReadError {
         /// The format, in words (`a geometry file`).
         what: &'static str,
     },
+    /// The path names a FIFO, a device, a socket or a directory, not a regular file.
+    #[error("{path}: not a regular file ({kind}); give the file itself")]
+    NotRegular {
+        /// The file, as given.
+        path: String,
+        /// What it is, in words (`a FIFO`).
+        kind: &'static str,
+    },
     /// The file is not UTF-8 text.
     #[error("{path}: not UTF-8 text (byte {offset})")]
     NotUtf8 {
@@ -104,6 +112,50 @@ pub fn read_text_capped(path: &Path, limit: u64, what: &'static str) -> Result<S
     })
 }
 
+/// Reads a regular UTF-8 text file of at most `limit` bytes, as [`read_text_capped`]; a
+/// FIFO, a device, a socket or a directory (also through a symbolic link) is
+/// [`ReadError::NotRegular`], refused before it is opened (a FIFO would block, a device
+/// never end).
+pub fn read_regular_text_capped(
+    path: &Path,
+    limit: u64,
+    what: &'static str,
+) -> Result<String, ReadError> {
+    let meta = std::fs::metadata(path).map_err(|source| ReadError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let t = meta.file_type();
+    if !t.is_file() {
+        return Err(ReadError::NotRegular {
+            path: path.display().to_string(),
+            kind: file_kind(&t),
+        });
+    }
+    read_text_capped(path, limit, what)
+}
+
+fn file_kind(t: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return "a FIFO";
+        }
+        if t.is_char_device() || t.is_block_device() {
+            return "a device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if t.is_dir() {
+        "a directory"
+    } else {
+        "a special file"
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -128,6 +180,31 @@ mod tests {
         // An endless reader ends at the cap + 1.
         let e = read_capped(std::io::repeat(b'x'), 10, "zero", "a test").unwrap_err();
         assert!(matches!(e, ReadError::TooLarge { limit: 10, .. }));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_or_a_directory_is_not_read() {
+        let e = read_regular_text_capped(Path::new("/dev/zero"), 10, "a test").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "/dev/zero: not a regular file (a device); give the file itself"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let e = read_regular_text_capped(dir.path(), 10, "a test").unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ReadError::NotRegular {
+                    kind: "a directory",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let p = dir.path().join("f.txt");
+        std::fs::write(&p, "abc").unwrap();
+        assert_eq!(read_regular_text_capped(&p, 10, "a test").unwrap(), "abc");
     }
 
     #[test]
