@@ -262,7 +262,20 @@ fn a_bend_outside_the_envelope_stops_with_a_reason() {
     // A thick pipe (0.54 m) in a 1 m bend (envelope: 4 m): the tilted ring touches it and
     // the climb stops cleanly, saying why.
     let t = toml_file("kind = \"arc\"\nlead_in = 1.0\nbend_radius = 1.0\nangle_deg = 90.0\nlead_out = 1.0\nradius = 0.27\n");
-    let v = climb_structure(&t);
+    // A mission short of its goal exits 1, its summary printed all the same.
+    let out = stewart()
+        .args(["climb", "--json", "--structure"])
+        .arg(t.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.starts_with("error: climb ") && err.contains("stopped short of its goal: collision"),
+        "{err}"
+    );
+    let v = common::json(&out.stdout);
+    assert_contract_keys(&v);
     assert_eq!(v["reached_top"], false);
     assert_eq!(v["stop_reason"], "collision");
 }
@@ -394,15 +407,16 @@ fn the_diameters_found_are_what_single_climbs_of_those_trunks_give() {
                 v["trunk_length_m"], d / 2.0, v["roughness_rms_m"]
             ))
         };
-        let climb_at = |d: f64| {
+        let climb_at = |d: f64, code: i32| {
             let t = trunk(d);
-            json_stdout(
+            common::json_stdout_code(
                 stewart()
                     .args(["climb", "--seed", &seed, "--json", "--structure"])
                     .arg(t.path()),
+                code,
             )
         };
-        let inside = climb_at(l["passed"].as_f64().unwrap());
+        let inside = climb_at(l["passed"].as_f64().unwrap(), 0);
         assert_eq!(inside["reached_top"], true, "{key}: {inside}");
         assert_eq!(inside["stroke_violations"], 0);
         assert!(inside["min_clearance_m"].as_f64().unwrap() > 0.0);
@@ -419,7 +433,7 @@ fn the_diameters_found_are_what_single_climbs_of_those_trunks_give() {
                 "cannot clamp the structure",
             );
         } else {
-            let outside = climb_at(failed);
+            let outside = climb_at(failed, 1);
             // It fails (it may get within the top margin before it does).
             assert_ne!(outside["stop_reason"], "reached_top", "{key}: {outside}");
             assert_eq!(outside["stop_reason"], l["binding"], "{key}");

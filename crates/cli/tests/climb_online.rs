@@ -229,8 +229,8 @@ fn robot_faults_stop_cleanly_and_never_break_the_interlocks() {
     let s = toml_file(SHORT);
     let server = Server::start(&[]);
     for (extra, reason, code) in [
-        (&["--clamp-fails", "2"][..], "clamp_failure", 0),
-        (&["--clamp-fails", "1"][..], "clamp_failure", 0),
+        (&["--clamp-fails", "2"][..], "clamp_failure", 1),
+        (&["--clamp-fails", "1"][..], "clamp_failure", 1),
         (
             &["--stuck-ranger", "2:1", "--ranger-noise", "0.005"][..],
             "",

@@ -36,7 +36,12 @@ fn climb(
     if let Some(d) = out {
         c.arg("--out").arg(d);
     }
-    json_stdout(&mut c)
+    // Exit code 0 exactly when the mission reached its goal, 1 when it stopped short.
+    let out = c.output().unwrap();
+    let v = common::json(&out.stdout);
+    let goal = v["stop_reason"] == "reached_top";
+    assert_eq!(out.status.code(), Some(if goal { 0 } else { 1 }), "{v}");
+    v
 }
 
 #[test]

@@ -63,6 +63,23 @@ impl StopReason {
         }
     }
 
+    /// Whether the mission reached its goal: the top (a climb only), the bottom again (a
+    /// climb with its descent) or its number of cycles. Every other reason is a mission
+    /// that stopped short, whatever the robot's state.
+    ///
+    /// ```
+    /// use stewart_climb::StopReason;
+    /// assert!(StopReason::ReachedTop.is_goal());
+    /// assert!(!StopReason::Collision.is_goal());
+    /// assert!(!StopReason::Held.is_goal());
+    /// ```
+    pub fn is_goal(&self) -> bool {
+        matches!(
+            self,
+            StopReason::ReachedTop | StopReason::ReachedBottom | StopReason::CyclesDone
+        )
+    }
+
     /// Every reason, in declaration order.
     pub const ALL: [StopReason; 15] = [
         StopReason::ReachedTop,

@@ -205,10 +205,25 @@ fn finish(
         output::write_json(&d.join("summary.json"), &summary)?;
     }
     if a.json {
-        output::print(&output::json_string(&summary)?)
+        output::print(&output::json_string(&summary)?)?;
     } else {
-        output::print(&summary_text(&loaded.name, &run.summary))
+        output::print(&summary_text(&loaded.name, &run.summary))?;
     }
+    short_of_goal(&loaded.name, &run.summary)
+}
+
+/// A mission that stopped short of its goal is a run that failed (exit code 1), its
+/// files and summary written all the same.
+fn short_of_goal(name: &str, s: &stewart_climb::Summary) -> CliResult {
+    if s.stop_reason.is_goal() {
+        return Ok(());
+    }
+    Err(CliError::compute(format!(
+        "climb {name} stopped short of its goal: {} after {:.3} m of {:.3} m",
+        s.stop_reason.as_str(),
+        s.climbed_length_m,
+        s.structure_length_m
+    )))
 }
 
 fn summary_text(name: &str, s: &stewart_climb::Summary) -> String {

@@ -22,6 +22,13 @@ pub fn json_stdout(cmd: &mut Command) -> serde_json::Value {
     json(&cmd.assert().success().get_output().stdout)
 }
 
+/// Runs `cmd`, asserts that it exits with `code` (1: a climb short of its goal) and
+/// returns its stdout parsed as one JSON document.
+#[allow(dead_code)]
+pub fn json_stdout_code(cmd: &mut Command, code: i32) -> serde_json::Value {
+    json(&cmd.assert().code(code).get_output().stdout)
+}
+
 /// A temporary `.toml` file holding `text` (removed when dropped).
 pub fn toml_file(text: &str) -> tempfile::NamedTempFile {
     let mut f = tempfile::Builder::new().suffix(".toml").tempfile().unwrap();
