@@ -509,3 +509,60 @@ fn every_malformed_address_is_bad_input() {
         one_line_error(stewart().args(&args), 2, needle);
     }
 }
+
+#[test]
+fn bodies_no_rigid_body_could_be_are_refused_by_every_command_alike() {
+    // Derived from several values: checked once, before anything runs, whichever command
+    // reads the scenario, with the same words.
+    let car = FAST.lines().find(|l| l.starts_with("inertia = ")).unwrap();
+    let cylinder = FAST
+        .lines()
+        .find(|l| l.starts_with("cylinder_inertia = "))
+        .unwrap();
+    for (from, to, needle) in [
+        (
+            car,
+            "inertia = [1.0, 1.0, 1e12]",
+            "car.inertia[2] = 1e12 must not exceed the sum of the other two principal moments",
+        ),
+        (
+            cylinder,
+            "cylinder_inertia = [1.0, 2.5]",
+            "legs.cylinder_inertia[1] = 2.5 must be at most twice the transverse moment",
+        ),
+        (
+            "cylinder_com = 0.9",
+            "cylinder_com = 100",
+            "legs.cylinder_com = 100 must be at most the shortest leg length, 2.3 m",
+        ),
+        (
+            "rod_com = 1.0",
+            "rod_com = 2.31",
+            "legs.rod_com = 2.31 must be at most the shortest leg length, 2.3 m",
+        ),
+    ] {
+        let text = edit(FAST, from, to);
+        let a = suspension_error(&text, &["--duration", "1"], needle);
+        let b = export_error(&text, needle);
+        assert_eq!(after_file(&a), after_file(&b));
+        assert!(a.contains(&format!("line {}:", line_of(&text, to))), "{a}");
+    }
+    // A thin plate (A + B = C) is a body.
+    let plate = edit(FAST, car, "inertia = [1.0, 2.0, 3.0]");
+    let f = toml_file(&plate);
+    stewart()
+        .args(["export", "mjcf", "--scenario", &path(&f)])
+        .assert()
+        .success();
+}
+
+#[test]
+fn waypoints_too_close_for_a_run_are_refused() {
+    let tracking = include_str!("../../../scenarios/fast-feed-tracking.toml");
+    let text = edit(tracking, "waypoint_s = 5.0", "waypoint_s = 1e-9");
+    suspension_error(
+        &text,
+        &["--duration", "1"],
+        "tracking.waypoint_s = 1e-9 must be at least 0.1",
+    );
+}

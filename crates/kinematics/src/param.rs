@@ -237,6 +237,40 @@ pub mod geometry {
     }
 }
 
+/// Conditions that a set of inertia values must meet together to be a rigid body's,
+/// checked by every reader of a body (the suspension's scenario, the MJCF export).
+pub mod body {
+    /// Relative slack of the triangle inequality: a thin plate (`A + B = C`) passes
+    /// although its moments were rounded when written.
+    pub const TRIANGLE_SLACK: f64 = 1e-9;
+
+    /// The index of a principal moment larger than the sum of the other two (`A + B ≥ C`
+    /// fails for no real body: each moment is an integral of squared distances to two axes),
+    /// `None` if the three form a body's.
+    ///
+    /// ```
+    /// use stewart_kinematics::param::body::moment_over_triangle;
+    /// assert_eq!(moment_over_triangle([1.0, 1.0, 2.0]), None); // a thin plate
+    /// assert_eq!(moment_over_triangle([1.0, 1.0, 1e12]), Some(2));
+    /// ```
+    pub fn moment_over_triangle(m: [f64; 3]) -> Option<usize> {
+        let sum: f64 = m.iter().sum();
+        (0..3).find(|&k| sum - m[k] < m[k] * (1.0 - TRIANGLE_SLACK))
+    }
+
+    /// Whether an axially symmetric body's axial moment exceeds twice its transverse one,
+    /// which no such body has (`I_t = I_a / 2 + ∫ z² dm`).
+    ///
+    /// ```
+    /// use stewart_kinematics::param::body::axial_over_transverse;
+    /// assert!(!axial_over_transverse(1.0, 2.0)); // a thin disc
+    /// assert!(axial_over_transverse(1.0, 2.5));
+    /// ```
+    pub fn axial_over_transverse(transverse: f64, axial: f64) -> bool {
+        axial > 2.0 * transverse * (1.0 + TRIANGLE_SLACK)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -116,17 +116,14 @@ fn principal_moments(field: &str, m: [f64; 3]) -> Result<(), MjcfError> {
             });
         }
     }
-    let sum: f64 = m.iter().sum();
-    for &c in &m {
-        if sum - c < c * (1.0 - 1e-9) {
-            return Err(MjcfError::Invalid {
-                field: field.to_string(),
-                value: c,
-                why: "is a principal moment larger than the sum of the other two".to_string(),
-            });
-        }
+    match stewart_kinematics::param::body::moment_over_triangle(m) {
+        Some(k) => Err(MjcfError::Invalid {
+            field: field.to_string(),
+            value: m[k],
+            why: "is a principal moment larger than the sum of the other two".to_string(),
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// One of the two bodies of a leg (the cylinder at the universal joint, or the rod at the

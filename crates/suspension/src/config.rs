@@ -7,6 +7,7 @@ use crate::error::{finite, finite3, invalid, non_negative, positive, SuspensionE
 use crate::wind::Spectrum;
 use serde::{Deserialize, Serialize};
 use stewart_kinematics::fmt::number;
+use stewart_kinematics::param::body;
 use stewart_kinematics::Geometry;
 
 /// `[environment]`: gravity, air, structural damping.
@@ -485,6 +486,18 @@ pub struct Scenario {
     pub tracking: Option<TrackingSpec>,
 }
 
+/// Three principal moments that a body can have (`A + B ≥ C`).
+fn body_moments(field: &str, m: [f64; 3]) -> Result<(), SuspensionError> {
+    match body::moment_over_triangle(m) {
+        Some(k) => Err(invalid(
+            &format!("{field}[{k}]"),
+            m[k],
+            "must not exceed the sum of the other two principal moments (no rigid body has such moments)",
+        )),
+        None => Ok(()),
+    }
+}
+
 fn positive3(field: &str, v: [f64; 3], max: f64) -> Result<(), SuspensionError> {
     for (k, x) in v.iter().enumerate() {
         let f = format!("{field}[{k}]");
@@ -624,6 +637,7 @@ impl CarSpec {
         positive("car.mass", self.mass)?;
         at_most("car.mass", self.mass, CAR_MASS)?;
         positive3("car.inertia", self.inertia, INERTIA)?;
+        body_moments("car.inertia", self.inertia)?;
         bounded3("car.position", self.position, POSITION)?;
         non_negative3("car.drag_area", self.drag_area, DRAG_AREA)?;
         bounded3("car.center_of_pressure", self.center_of_pressure, POSITION)?;
@@ -637,6 +651,7 @@ impl PlatformSpec {
         positive("platform.mass", self.mass)?;
         at_most("platform.mass", self.mass, BODY_MASS)?;
         positive3("platform.inertia", self.inertia, INERTIA)?;
+        body_moments("platform.inertia", self.inertia)?;
         bounded3("platform.com", self.com, POSITION)?;
         non_negative3("platform.drag_area", self.drag_area, DRAG_AREA)?;
         bounded3(
@@ -676,6 +691,21 @@ impl LegsSpec {
             let f = format!("legs.rod_inertia[{k}]");
             positive(&f, *x)?;
             at_most(&f, *x, INERTIA)?;
+        }
+        for (name, [t, a]) in [
+            ("legs.cylinder_inertia", self.cylinder_inertia),
+            ("legs.rod_inertia", self.rod_inertia),
+        ] {
+            if body::axial_over_transverse(t, a) {
+                return Err(invalid(
+                    &format!("{name}[1]"),
+                    a,
+                    &format!(
+                        "must be at most twice the transverse moment {name}[0] = {} (an axially symmetric body's axial moment is)",
+                        number(t)
+                    ),
+                ));
+            }
         }
         non_negative("legs.cylinder_com", self.cylinder_com)?;
         at_most("legs.cylinder_com", self.cylinder_com, POSITION)?;
@@ -958,8 +988,8 @@ impl TrackingSpec {
         bounded3("tracking.sphere_center", self.sphere_center, POSITION)?;
         within("tracking.latitude_deg", self.latitude_deg, -90.0, 90.0)?;
         within("tracking.ramp_s", self.ramp_s, 0.0, 1e5)?;
-        positive("tracking.waypoint_s", self.waypoint_s)?;
-        at_most("tracking.waypoint_s", self.waypoint_s, 3600.0)?;
+        // Below 0.1 s the waypoints would outnumber the control periods of a long track.
+        within("tracking.waypoint_s", self.waypoint_s, 0.1, 3600.0)?;
         Ok(())
     }
 }
@@ -973,6 +1003,7 @@ impl Scenario {
         self.platform.validate()?;
         self.mount.validate()?;
         self.legs.validate()?;
+        self.check_leg_bodies_fit()?;
         if self.cables.len() > CABLES {
             return Err(SuspensionError::Layout {
                 field: "cables".into(),
@@ -1059,6 +1090,38 @@ impl Scenario {
                     field: "tracking".into(),
                     why: "the winches drive the quasi-static cables; with cable_dynamics.model = \"chain\" a chain cannot yet be paid out".into(),
                 });
+            }
+        }
+        Ok(())
+    }
+
+    /// Each leg body's centre of mass lies on the leg: from its joint, not beyond the
+    /// shortest the leg can be (the actuators' `min_length`, else the home lengths).
+    fn check_leg_bodies_fit(&self) -> Result<(), SuspensionError> {
+        if self.legs.massless {
+            return Ok(());
+        }
+        let shortest = match self.geometry.limits() {
+            Some(l) => l.min,
+            None => {
+                let home =
+                    stewart_kinematics::leg_lengths(&self.geometry, &self.geometry.home_pose());
+                home.iter().copied().fold(f64::INFINITY, f64::min)
+            }
+        };
+        for (name, d) in [
+            ("legs.cylinder_com", self.legs.cylinder_com),
+            ("legs.rod_com", self.legs.rod_com),
+        ] {
+            if d > shortest {
+                return Err(invalid(
+                    name,
+                    d,
+                    &format!(
+                        "must be at most the shortest leg length, {} m (the body's centre of mass lies on its leg)",
+                        number(shortest)
+                    ),
+                ));
             }
         }
         Ok(())
