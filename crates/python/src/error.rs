@@ -29,9 +29,28 @@ impl Fail {
 }
 
 impl From<stewart_formats::FormatError> for Fail {
+    /// The reader's message, in Python's terms: the shared code names a command-line
+    /// option (`--scenario: "x" is not a built-in …`) where a Python call has a keyword
+    /// argument (`scenario = "x" is not a built-in …`).
     fn from(e: stewart_formats::FormatError) -> Fail {
-        Fail::Input(e.to_string())
+        match e {
+            stewart_formats::FormatError::Input(l) if l.origin.starts_with("--") => {
+                let keyword = keyword_of(&l.origin);
+                let line = l.line.map(|n| format!("line {n}: ")).unwrap_or_default();
+                Fail::Input(if l.line.is_none() && l.message.starts_with('"') {
+                    format!("{keyword} = {}", l.message)
+                } else {
+                    format!("{keyword}: {line}{}", l.message)
+                })
+            }
+            e => Fail::Input(e.to_string()),
+        }
     }
+}
+
+/// The keyword argument of a command-line option: `--max-iterations` is `max_iterations`.
+pub fn keyword_of(option: &str) -> String {
+    option.trim_start_matches('-').replace('-', "_")
 }
 
 impl From<Fail> for PyErr {

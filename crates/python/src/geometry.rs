@@ -46,7 +46,8 @@ impl PyGeometry {
 
     /// A geometry file (TOML), read as `stewart --geometry` reads it.
     #[staticmethod]
-    fn from_toml(path: PathBuf) -> PyResult<Self> {
+    fn from_toml(path: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let path = PathBuf::from(crate::args::path("path", path)?);
         let g = stewart_formats::geometry::load(&path).map_err(Fail::from)?;
         Ok(PyGeometry {
             g,
@@ -56,38 +57,57 @@ impl PyGeometry {
 
     /// Geometry text in the TOML form of a geometry file; `origin` names it in messages.
     #[staticmethod]
-    #[pyo3(signature = (text, origin = "geometry text"))]
-    fn from_toml_str(text: &str, origin: &str) -> PyResult<Self> {
-        let g = stewart_formats::geometry::parse(text, origin).map_err(Fail::from)?;
-        Ok(PyGeometry {
-            g,
-            origin: origin.to_string(),
-        })
+    fn from_toml_str(text: &Bound<'_, PyAny>, origin: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let text = crate::args::text("text", text)?;
+        let origin = crate::args::text("origin", origin)?;
+        Self::parse(&text, &origin)
     }
 
     /// The keys of a geometry file as a dict (written as TOML and read as the file is).
     #[staticmethod]
-    #[pyo3(signature = (d, origin = "geometry dict"))]
-    fn from_dict(d: &Bound<'_, PyDict>, origin: &str) -> PyResult<Self> {
-        let text = crate::toml_value::dict_to_toml(d.as_any())?;
-        Self::from_toml_str(&text, origin)
+    fn from_dict(d: &Bound<'_, PyAny>, origin: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let origin = crate::args::text("origin", origin)?;
+        if !d.is_instance_of::<PyDict>() {
+            return Err(Fail::input(format!(
+                "d = {} must be a dict, not {}",
+                crate::args::shown(d),
+                crate::args::type_name(d)
+            ))
+            .into());
+        }
+        let text = crate::toml_value::dict_to_toml(d)?;
+        Self::parse(&text, &origin)
     }
 
     /// Six universal joints `base` (ring 1) and six spherical joints `platform` (ring 2)
-    /// as `(6, 3)` arrays, m, and optional actuator limits (both or neither).
+    /// as `(6, 3)` arrays, m, and optional actuator limits (both or neither), m.
     #[staticmethod]
     #[pyo3(signature = (base, platform, min_length = None, max_length = None))]
     fn from_joints(
         base: PyReadonlyArray2<'_, f64>,
         platform: PyReadonlyArray2<'_, f64>,
-        min_length: Option<f64>,
-        max_length: Option<f64>,
+        min_length: Option<&Bound<'_, PyAny>>,
+        max_length: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let a = joints("base", &base)?;
         let b = joints("platform", &platform)?;
+        let min_length = crate::args::opt_number("min_length", min_length)?;
+        let max_length = crate::args::opt_number("max_length", max_length)?;
         let limits = match (min_length, max_length) {
             (None, None) => None,
             (Some(min), Some(max)) => {
+                if !(min.is_finite() && min > 0.0) {
+                    return Err(Fail::input(format!(
+                        "min_length = {min} must be a finite number > 0 (m)"
+                    ))
+                    .into());
+                }
+                if !(max.is_finite() && max > min) {
+                    return Err(Fail::input(format!(
+                        "max_length = {max} must be a finite number > min_length = {min} (m)"
+                    ))
+                    .into());
+                }
                 Some(LegLimits::new(min, max).map_err(|e| Fail::input(format!("actuators: {e}")))?)
             }
             _ => {
@@ -168,6 +188,17 @@ impl PyGeometry {
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String, String))> {
         let f = py.get_type::<PyGeometry>().getattr("from_toml_str")?;
         Ok((f, (geometry_toml(&self.g), self.origin.clone())))
+    }
+}
+
+impl PyGeometry {
+    /// Geometry text read as a geometry file is.
+    fn parse(text: &str, origin: &str) -> PyResult<Self> {
+        let g = stewart_formats::geometry::parse(text, origin).map_err(Fail::from)?;
+        Ok(PyGeometry {
+            g,
+            origin: origin.to_string(),
+        })
     }
 }
 

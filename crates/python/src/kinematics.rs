@@ -2,6 +2,7 @@
 //! `stewart fk --batch` is, every assembly mode, the leg Jacobian and the singularity
 //! measures. The work runs with the interpreter's lock released, in parallel blocks.
 
+use crate::args;
 use crate::arrays::{first_error, shape_text, write_matrix, write_pose7, Lengths, Poses};
 use crate::error::{Fail, Res};
 use crate::geometry::PyGeometry;
@@ -11,6 +12,8 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
+use stewart_kinematics::param::geometry::{self as declared, LEG_RADIUS, MAX_JOINT_ANGLE_DEG};
+use stewart_kinematics::param::OutOfRange;
 use stewart_kinematics::rows;
 use stewart_kinematics::workspace::{margins, Limit, Limits};
 use stewart_kinematics::{assembly, fk as kfk, Geometry, Isometry3};
@@ -42,22 +45,16 @@ fn ik_limits(
     leg_radius: f64,
     max_condition: f64,
 ) -> Res<Limits> {
-    let a = max_joint_angle_deg;
-    if !(a > 0.0 && a <= 180.0) {
-        return Err(Fail::input(format!(
-            "max_joint_angle_deg = {a}: must lie in (0, 180] degrees"
-        )));
-    }
-    if !(leg_radius.is_finite() && leg_radius >= 0.0) {
-        return Err(Fail::input(format!(
-            "leg_radius = {leg_radius}: must be a finite number >= 0 (m)"
-        )));
-    }
-    if max_condition.is_nan() || max_condition < 1.0 {
-        return Err(Fail::input(format!(
-            "max_condition = {max_condition}: must be a number >= 1"
-        )));
-    }
+    let input = |e: OutOfRange| Fail::input(e.to_string());
+    let a = MAX_JOINT_ANGLE_DEG
+        .named("max_joint_angle_deg")
+        .check(max_joint_angle_deg)
+        .map_err(input)?;
+    let leg_radius = LEG_RADIUS
+        .named("leg_radius")
+        .check(leg_radius)
+        .map_err(input)?;
+    let max_condition = declared::max_condition("max_condition", max_condition).map_err(input)?;
     Ok(Limits {
         stroke: g.limits(),
         max_joint_angle: Some(a.to_radians()),
@@ -104,19 +101,26 @@ struct IkDetail {
 ///
 /// `out`, when given, is a C-contiguous, writable float64 `(N, 6)` array that receives
 /// the lengths and is returned as `lengths` (no new array is allocated for them).
-#[pyo3(signature = (geometry, poses, details = true, max_joint_angle_deg = 90.0, leg_radius = 0.025, max_condition = stewart_kinematics::DEFAULT_SINGULAR_CONDITION, out = None))]
+///
+/// The options are required here (the Python wrapper gives its defaults) and extracted by
+/// `crate::args`, so that a wrong type is an `InputError` naming the keyword.
+#[pyo3(signature = (geometry, poses, details, max_joint_angle_deg, leg_radius, max_condition, out = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn ik<'py>(
     py: Python<'py>,
     geometry: &PyGeometry,
     poses: PyReadonlyArrayDyn<'py, f64>,
-    details: bool,
-    max_joint_angle_deg: f64,
-    leg_radius: f64,
-    max_condition: f64,
+    details: &Bound<'py, PyAny>,
+    max_joint_angle_deg: &Bound<'py, PyAny>,
+    leg_radius: &Bound<'py, PyAny>,
+    max_condition: &Bound<'py, PyAny>,
     out: Option<Bound<'py, PyArrayDyn<f64>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let g = &geometry.g;
+    let details = args::flag("details", details)?;
+    let max_joint_angle_deg = args::number("max_joint_angle_deg", max_joint_angle_deg)?;
+    let leg_radius = args::number("leg_radius", leg_radius)?;
+    let max_condition = args::number("max_condition", max_condition)?;
     let limits = ik_limits(g, max_joint_angle_deg, leg_radius, max_condition)?;
     let shape = poses.shape().to_vec();
     let data = slice("poses", &poses)?;
@@ -270,18 +274,23 @@ enum Method {
 
 /// `fk(geometry, lengths, guess, method)` → dict of arrays and the failures.
 #[pyfunction]
-#[pyo3(signature = (geometry, lengths, guess = None, method = "newton", max_iterations = 50, tolerance = 1e-12))]
+///
+/// The options are required here (the Python wrapper gives its defaults).
+#[pyo3(signature = (geometry, lengths, guess, method, max_iterations, tolerance))]
 pub fn fk<'py>(
     py: Python<'py>,
     geometry: &PyGeometry,
     lengths: PyReadonlyArrayDyn<'py, f64>,
     guess: Option<PyReadonlyArrayDyn<'py, f64>>,
-    method: &str,
-    max_iterations: usize,
-    tolerance: f64,
+    method: &Bound<'py, PyAny>,
+    max_iterations: &Bound<'py, PyAny>,
+    tolerance: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let g = &geometry.g;
-    let method = match method {
+    let method = args::text("method", method)?;
+    let max_iterations = args::integer("max_iterations", max_iterations, 1, 10_000)? as usize;
+    let tolerance = args::number("tolerance", tolerance)?;
+    let method = match method.as_str() {
         "newton" => Method::Newton,
         "constraints" => Method::Constraints,
         other => {
@@ -294,12 +303,6 @@ pub fn fk<'py>(
     if !(tolerance.is_finite() && tolerance > 0.0) {
         return Err(Fail::input(format!(
             "tolerance = {tolerance} must be a finite number > 0"
-        ))
-        .into());
-    }
-    if max_iterations == 0 || max_iterations > 10_000 {
-        return Err(Fail::input(format!(
-            "max_iterations = {max_iterations} must lie in [1, 10000]"
         ))
         .into());
     }

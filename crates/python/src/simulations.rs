@@ -2,6 +2,7 @@
 //! scenarios through `stewart-formats` as `stewart climb`, `stewart suspension` and
 //! `stewart export mjcf` do, and returning the summary and every time series.
 
+use crate::args;
 use crate::error::{Fail, Res};
 use crate::geometry::PyGeometry;
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -79,21 +80,24 @@ pub fn climb<'py>(
     value: Option<String>,
     origin: Option<String>,
     structure_kind: Option<&str>,
-    structure_value: Option<String>,
-    seed: Option<u64>,
-    fk: Option<&str>,
-    predictor: Option<&str>,
+    structure_value: Option<&Bound<'py, PyAny>>,
+    seed: Option<&Bound<'py, PyAny>>,
+    fk: Option<&Bound<'py, PyAny>>,
+    predictor: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let seed = args::opt_seed("seed", seed)?;
+    let fk = args::opt_text("fk", fk)?;
+    let predictor = args::opt_text("predictor", predictor)?;
     let (mut file, structure, structure_origin) =
         climb_inputs(kind, value, origin, structure_kind, structure_value)?;
     if let Some(s) = seed {
         file.config.seed = s;
     }
-    if let Some(f) = fk {
+    if let Some(f) = fk.as_deref() {
         file.config.fk = stewart_formats::climb::parse_fk(f)
             .ok_or_else(|| Fail::input(format!("fk = {f} must be newton or constraints")))?;
     }
-    if let Some(p) = predictor {
+    if let Some(p) = predictor.as_deref() {
         file.config.predictor = stewart_formats::climb::parse_predictor(p)
             .ok_or_else(|| Fail::input(format!("predictor = {p} must be axis or paper")))?;
     }
@@ -394,7 +398,7 @@ fn climb_inputs(
     value: Option<String>,
     origin: Option<String>,
     structure_kind: Option<&str>,
-    structure_value: Option<String>,
+    structure_value: Option<&Bound<'_, PyAny>>,
 ) -> Res<(
     stewart_formats::climb::ClimbScenario,
     stewart_climb::structure::Structure,
@@ -409,10 +413,12 @@ fn climb_inputs(
     let mut structure_origin = file.lines.origin().to_string();
     match (structure_kind, structure_value) {
         (Some("path"), Some(p)) => {
+            let p = args::path("structure", p)?;
             structure = stewart_formats::structure::load(Path::new(&p))?;
             structure_origin = p;
         }
         (Some("text"), Some(t)) => {
+            let t = args::text("structure", t)?;
             structure = stewart_formats::structure::parse(&t, "structure dict")?;
             structure_origin = "structure dict".into();
         }
@@ -432,7 +438,7 @@ pub fn climb_scene<'py>(
     value: Option<String>,
     origin: Option<String>,
     structure_kind: Option<&str>,
-    structure_value: Option<String>,
+    structure_value: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (file, structure, _) = climb_inputs(kind, value, origin, structure_kind, structure_value)?;
     scene_dict(py, &structure, &file)
@@ -455,10 +461,13 @@ pub fn suspension<'py>(
     kind: &str,
     value: Option<String>,
     origin: Option<String>,
-    controller: Option<&str>,
-    seed: Option<u64>,
-    duration: Option<f64>,
+    controller: Option<&Bound<'py, PyAny>>,
+    seed: Option<&Bound<'py, PyAny>>,
+    duration: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let controller = args::opt_text("controller", controller)?;
+    let seed = args::opt_seed("seed", seed)?;
+    let duration = args::opt_number("duration", duration)?;
     let mut file = suspension_file(kind, value, origin)?;
     let origin = file.lines.origin().to_string();
     if let Some(d) = duration {
@@ -473,7 +482,7 @@ pub fn suspension<'py>(
     }
     let seed = seed.unwrap_or(file.scenario.simulation.seed);
     file.scenario.simulation.seed = seed;
-    let kind = match controller {
+    let kind = match controller.as_deref() {
         Some(n) => ControllerKind::from_name(n).ok_or_else(|| {
             let all: Vec<&str> = ControllerKind::ALL.iter().map(|c| c.name()).collect();
             Fail::input(format!("controller = {n} is not one of {}", all.join(", ")))
@@ -568,19 +577,31 @@ pub fn suspension<'py>(
 
 /// `export_mjcf(geometry, scenario, actuators, kp, kv, base, timestep)` → the MJCF text.
 #[pyfunction]
-#[pyo3(signature = (geometry = None, scenario = None, actuators = "position", kp = None, kv = None, base = "fixed", timestep = stewart_mjcf::DEFAULT_TIMESTEP))]
+///
+/// `actuators`, `base` and `timestep` are required here (the Python wrapper gives its
+/// defaults).
+#[pyo3(signature = (geometry, scenario, actuators, kp, kv, base, timestep))]
 #[allow(clippy::too_many_arguments)]
-pub fn export_mjcf(
-    py: Python<'_>,
+pub fn export_mjcf<'py>(
+    py: Python<'py>,
     geometry: Option<&PyGeometry>,
-    scenario: Option<String>,
-    actuators: &str,
-    kp: Option<f64>,
-    kv: Option<f64>,
-    base: &str,
-    timestep: f64,
+    scenario: Option<&Bound<'py, PyAny>>,
+    actuators: &Bound<'py, PyAny>,
+    kp: Option<&Bound<'py, PyAny>>,
+    kv: Option<&Bound<'py, PyAny>>,
+    base: &Bound<'py, PyAny>,
+    timestep: &Bound<'py, PyAny>,
 ) -> PyResult<String> {
     use stewart_mjcf::{to_mjcf, Actuators, MjcfOptions};
+    let scenario = scenario
+        .filter(|s| !s.is_none())
+        .map(|s| args::path("scenario", s))
+        .transpose()?;
+    let actuators = args::text("actuators", actuators)?;
+    let kp = args::opt_number("kp", kp)?;
+    let kv = args::opt_number("kv", kv)?;
+    let base = args::text("base", base)?;
+    let timestep = args::number("timestep", timestep)?;
     let (model, origin) = match (geometry, scenario) {
         (Some(_), Some(_)) => {
             return Err(Fail::input("give a geometry or a scenario, not both").into())
@@ -600,7 +621,7 @@ pub fn export_mjcf(
             )
         }
     };
-    let model = match base {
+    let model = match base.as_str() {
         "fixed" => model,
         "springs" => model
             .on_default_springs()
@@ -619,7 +640,7 @@ pub fn export_mjcf(
             )))
         }
     };
-    let actuators = match actuators {
+    let actuators = match actuators.as_str() {
         "force" => {
             if kp.is_some() || kv.is_some() {
                 return Err(Fail::input("kp and kv apply to actuators=\"position\" only").into());
@@ -690,7 +711,7 @@ fn suspension_file(
 /// `origin` (3,), all global, m. `time` `(T,)`, the records' times, places a tracked
 /// run's rows on its path (and is needed for one).
 #[pyfunction]
-#[pyo3(signature = (kind, value, origin, base_offset, base_rotation_deg, platform_error, platform_rotation_error_deg, points = 24, time = None))]
+#[pyo3(signature = (kind, value, origin, base_offset, base_rotation_deg, platform_error, platform_rotation_error_deg, points, time = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn suspension_view<'py>(
     py: Python<'py>,
@@ -701,10 +722,11 @@ pub fn suspension_view<'py>(
     base_rotation_deg: PyReadonlyArrayDyn<'py, f64>,
     platform_error: PyReadonlyArrayDyn<'py, f64>,
     platform_rotation_error_deg: PyReadonlyArrayDyn<'py, f64>,
-    points: usize,
+    points: &Bound<'py, PyAny>,
     time: Option<PyReadonlyArrayDyn<'py, f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     use stewart_suspension::view;
+    let points = args::integer("points", points, 2, 1000)? as usize;
     let file = suspension_file(kind, value, origin)?;
     let origin = file.lines.origin().to_string();
     let columns = [
@@ -731,9 +753,6 @@ pub fn suspension_view<'py>(
             return Err(Fail::input(format!("{name}: {x} must be a finite number")).into());
         }
         data.push(v);
-    }
-    if !(2..=1000).contains(&points) {
-        return Err(Fail::input(format!("points = {points} must lie between 2 and 1000")).into());
     }
     let times: Vec<f64> = match &time {
         None => Vec::new(),

@@ -3,6 +3,8 @@ and bad files with the binary's messages."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -153,9 +155,9 @@ def test_bad_arguments() -> None:
         stewart.fk(G, L, guess=P7[:3])
     with pytest.raises(stewart.InputError, match=r"^guess: row 0: z = NaN"):
         stewart.fk(G, L, guess=np.array([0, 0, np.nan, 1, 0, 0, 0.0]))
-    with pytest.raises(stewart.InputError, match=r"max_joint_angle_deg = 0: must lie in \(0, 180\]"):
+    with pytest.raises(stewart.InputError, match=r"max_joint_angle_deg = 0 must be a finite number in \[0.1, 180\] deg"):
         stewart.ik(G, P7, max_joint_angle_deg=0)
-    with pytest.raises(stewart.InputError, match="leg_radius = -1: must be a finite number >= 0"):
+    with pytest.raises(stewart.InputError, match=r"leg_radius = -1 must be a finite number in \[0, 1\] m"):
         stewart.ik(G, P7, leg_radius=-1)
     with pytest.raises(stewart.InputError, match="geometry: expected a stewart.Geometry"):
         stewart.ik(3, P7)  # type: ignore[arg-type]
@@ -210,3 +212,31 @@ def test_a_read_only_out_array_is_refused() -> None:
     out.flags.writeable = False
     with pytest.raises(stewart.InputError, match="writable"):
         stewart.ik(G, np.array([[0.0, 0.0, 0.62, 1.0, 0.0, 0.0, 0.0]]), out=out)
+
+
+@pytest.mark.parametrize(
+    "keyword, flag, values",
+    [
+        ("leg_radius", "--leg-radius", [-1.0, 0.0, 0.03, 1.0, 1.5, 1e300, -1e-300, math.inf, math.nan]),
+        ("max_joint_angle_deg", "--max-joint-angle-deg", [0.0, 0.05, 0.1, 40.0, 180.0, 181.0, 1e300, math.nan]),
+        ("max_condition", "--max-condition", [0.5, 1.0, 1e3, 1e15, 1e16, math.inf, -math.inf, math.nan]),
+    ],
+)
+def test_python_and_the_command_line_give_one_verdict(binary: Bin, keyword: str, flag: str, values: list) -> None:
+    # One declared range: the same values taken, the same refused with the same words.
+    for v in values:
+        text = "inf" if v == math.inf else "-inf" if v == -math.inf else "NaN" if math.isnan(v) else repr(v)
+        r = binary.run("ik", "--pose", "0,0,0.6,0,0,0", f"{flag}={text}")
+        try:
+            stewart.ik(G, P7[:1], **{keyword: v})
+            python = None
+        except stewart.InputError as e:
+            python = str(e)
+        if r.returncode == 0:
+            assert python is None, (v, python)
+        else:
+            assert r.returncode == 2, (v, r.stderr)
+            assert python is not None, (v, r.stderr)
+            cli = r.stderr.strip().removeprefix("error: ")
+            assert cli.startswith(f"{flag} = "), cli
+            assert python == keyword + cli[len(flag):], (python, cli)

@@ -68,7 +68,10 @@ def test_climb_from_a_file_a_dict_and_overrides_agree(binary: Bin, tmp_path) -> 
     path.write_text(stewart.to_toml(STRAIGHT))
     a = stewart.climb(STRAIGHT, seed=4, fk="constraints", predictor="paper")
     b = stewart.climb(str(path), seed=4, fk="constraints", predictor="paper")
-    want = binary.json("climb", "--scenario", path, "--seed", 4, "--fk", "constraints", "--predictor", "paper")
+    r = binary.run("climb", "--scenario", path, "--seed", 4, "--fk", "constraints", "--predictor", "paper", "--json")
+    want = json.loads(r.stdout)
+    # The binary's exit code is the mission's outcome; Python returns the run either way.
+    assert r.returncode == (0 if want["reached_top"] else 1), r.stderr
     assert a.summary == b.summary == want
     assert a.summary["fk"] == "constraints" and a.summary["seed"] == 4
     for k in a.poses:
@@ -85,7 +88,9 @@ def test_climb_errors_have_the_binary_messages(binary: Bin, tmp_path) -> None:
         assert r.returncode == 2
         with pytest.raises(stewart.InputError) as e:
             stewart.climb(arg)
-        assert str(e.value) == r.stderr.strip().removeprefix("error: ")
+        # The binary names its option, Python the keyword argument.
+        want = r.stderr.strip().removeprefix("error: ").replace("--scenario: ", "scenario = ")
+        assert str(e.value) == want
     with pytest.raises(stewart.InputError, match=r"^scenario dict: line \d+: unknown key"):
         stewart.climb({"structure": {"kind": "straight", "lenght": 3}})
     with pytest.raises(stewart.InputError, match="fk = euler must be newton or constraints"):

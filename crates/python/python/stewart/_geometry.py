@@ -7,6 +7,7 @@ from typing import Any, Mapping, Optional, Tuple, Union
 
 from . import _native
 from ._arrays import F64, as_f64
+from ._args import shown
 from .errors import InputError
 
 __all__ = ["Geometry", "GeometryLike", "as_geometry"]
@@ -46,8 +47,9 @@ class Geometry:
 
     @classmethod
     def from_toml(cls, path: Union[str, "os.PathLike[str]"]) -> "Geometry":
-        """A geometry file (``[joints]`` or ``[rings]``, ``[actuators]``)."""
-        return cls(_native.Geometry.from_toml(os.fspath(path)))
+        """A geometry file (``[joints]`` or ``[rings]``, ``[actuators]``): ``path`` is a
+        ``str`` or an :class:`os.PathLike` (not bytes)."""
+        return cls(_native.Geometry.from_toml(path))
 
     @classmethod
     def from_toml_str(cls, text: str, origin: str = "geometry text") -> "Geometry":
@@ -59,7 +61,7 @@ class Geometry:
         """The keys of a geometry file as a dict, read as the file is (the same checks and
         messages; the line numbers in a message are those of ``stewart.to_toml(d)``)."""
         if not isinstance(d, Mapping):
-            raise InputError(f"{origin}: expected a dict, got {type(d).__name__}")
+            raise InputError(f"d = {shown(d)} must be a dict, not {type(d).__name__}")
         return cls(_native.Geometry.from_dict(dict(d), origin))
 
     @classmethod
@@ -71,7 +73,7 @@ class Geometry:
         max_length: Optional[float] = None,
     ) -> "Geometry":
         """Two ``(6, 3)`` arrays of joints (m) and optional actuator limits (both or
-        neither)."""
+        neither; numbers, m: not bools, not strings)."""
         return cls(
             _native.Geometry.from_joints(
                 as_f64("base", base), as_f64("platform", platform), min_length, max_length

@@ -141,7 +141,9 @@ def ik(
 
     ``out``, when given, is a writable, C-contiguous float64 ``(N, 6)`` array that
     receives the lengths and is returned as ``lengths``: repeated calls over large
-    batches then allocate no new array for them.
+    batches then allocate no new array for them. ``details`` is ``True`` or ``False``;
+    the limits are numbers (not bools, not strings): anything else is an
+    :class:`~stewart.InputError` naming the argument.
 
     >>> import numpy as np, stewart
     >>> g = stewart.Geometry.builtin()
@@ -161,9 +163,9 @@ def ik(
         g._native,
         as_f64("poses", poses),
         details,
-        float(max_joint_angle_deg),
-        float(leg_radius),
-        float(max_condition),
+        max_joint_angle_deg,
+        leg_radius,
+        max_condition,
         _out_array("out", out),
     )
     return IkResult(**d)
@@ -203,7 +205,9 @@ def fk(
     extrapolation of the two solutions before it when they are close (kept when the
     result lies near it), else from the previous row's solution; a failed warm start is
     retried once from home. Lengths outside the
-    actuator limits, NaN or ``≤ 0`` are bad input (:class:`~stewart.InputError`).
+    actuator limits, NaN or ``≤ 0`` are bad input (:class:`~stewart.InputError`), as is
+    a ``max_iterations`` that is not an integer in [1, 10000] (a float or a bool is
+    refused) or a ``tolerance`` that is not a finite number > 0.
 
     >>> import numpy as np, stewart
     >>> g = stewart.Geometry.builtin()
@@ -214,9 +218,7 @@ def fk(
     """
     g = as_geometry(geometry)
     gs = None if guess is None else as_f64("guess", guess)
-    d = _native.fk(
-        g._native, as_f64("lengths", lengths), gs, method, int(max_iterations), float(tolerance)
-    )
+    d = _native.fk(g._native, as_f64("lengths", lengths), gs, method, max_iterations, tolerance)
     return FkResult(method=method, **d)
 
 

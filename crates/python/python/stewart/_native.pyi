@@ -1,5 +1,11 @@
 # Stubs of the extension module `stewart._native` (crates/python/src).
-from typing import Any, Dict, List, Optional, Tuple
+#
+# The module extracts its number, integer, string and path arguments itself: any other
+# type (a bool for a number, a str for a number, a float for an integer, a bytes path)
+# and any out-of-range integer is a stewart.InputError naming the argument. The options
+# the Python wrappers give defaults for are required here.
+import os
+from typing import Any, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -14,11 +20,11 @@ class Geometry:
     @staticmethod
     def builtin() -> Geometry: ...
     @staticmethod
-    def from_toml(path: str) -> Geometry: ...
+    def from_toml(path: Union[str, os.PathLike[str]]) -> Geometry: ...
     @staticmethod
-    def from_toml_str(text: str, origin: str = ...) -> Geometry: ...
+    def from_toml_str(text: str, origin: str) -> Geometry: ...
     @staticmethod
-    def from_dict(d: Dict[str, Any], origin: str = ...) -> Geometry: ...
+    def from_dict(d: Dict[str, Any], origin: str) -> Geometry: ...
     @staticmethod
     def from_joints(
         base: _F64,
@@ -44,19 +50,19 @@ class Geometry:
 def ik(
     geometry: Geometry,
     poses: _F64,
-    details: bool = ...,
-    max_joint_angle_deg: float = ...,
-    leg_radius: float = ...,
-    max_condition: float = ...,
+    details: bool,
+    max_joint_angle_deg: float,
+    leg_radius: float,
+    max_condition: float,
     out: Optional[_F64] = ...,
 ) -> Dict[str, Any]: ...
 def fk(
     geometry: Geometry,
     lengths: _F64,
-    guess: Optional[_F64] = ...,
-    method: str = ...,
-    max_iterations: int = ...,
-    tolerance: float = ...,
+    guess: Optional[_F64],
+    method: str,
+    max_iterations: int,
+    tolerance: float,
 ) -> Dict[str, Any]: ...
 def fk_all(geometry: Geometry, lengths: _F64) -> Dict[str, Any]: ...
 def jacobian(geometry: Geometry, poses: _F64) -> _F64: ...
@@ -82,13 +88,13 @@ def suspension(
     duration: Optional[float] = ...,
 ) -> Dict[str, Any]: ...
 def export_mjcf(
-    geometry: Optional[Geometry] = ...,
-    scenario: Optional[str] = ...,
-    actuators: str = ...,
-    kp: Optional[float] = ...,
-    kv: Optional[float] = ...,
-    base: str = ...,
-    timestep: float = ...,
+    geometry: Optional[Geometry],
+    scenario: Optional[Union[str, os.PathLike[str]]],
+    actuators: str,
+    kp: Optional[float],
+    kv: Optional[float],
+    base: str,
+    timestep: float,
 ) -> str: ...
 def to_toml(d: Dict[str, Any]) -> str: ...
 def climb_scene(
@@ -109,6 +115,6 @@ def suspension_view(
     base_rotation_deg: _F64,
     platform_error: _F64,
     platform_rotation_error_deg: _F64,
-    points: int = ...,
+    points: int,
     time: Optional[_F64] = ...,
 ) -> Dict[str, Any]: ...

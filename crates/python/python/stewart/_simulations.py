@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _native
+from ._args import fspath, shown
 from ._arrays import F64
 from ._geometry import Geometry, GeometryLike, as_geometry
 from .errors import InputError
@@ -49,7 +50,7 @@ def to_toml(d: Mapping[str, Any]) -> str:
     <BLANKLINE>
     """
     if not isinstance(d, Mapping):
-        raise InputError(f"expected a dict, got {type(d).__name__}")
+        raise InputError(f"d = {shown(d)} must be a dict, not {type(d).__name__}")
     return _native.to_toml(dict(d))
 
 
@@ -57,7 +58,7 @@ def _source(scenario: Scenario, what: str) -> Tuple[str, Optional[str], Optional
     if scenario is None:
         return ("default", None, None)
     if isinstance(scenario, os.PathLike):
-        path = os.fspath(scenario)
+        path = fspath(what, scenario)
         # A PathLike always names a file, even without a separator.
         if os.sep not in path and not path.endswith(".toml"):
             path = os.path.join(".", path)
@@ -67,15 +68,18 @@ def _source(scenario: Scenario, what: str) -> Tuple[str, Optional[str], Optional
     if isinstance(scenario, Mapping):
         return ("text", to_toml(scenario), f"{what} dict")
     raise InputError(
-        f"{what}: expected a built-in name, a path, a dict or None, got {type(scenario).__name__}"
+        f"{what} = {shown(scenario)} must be a built-in name, a path (a str or an "
+        f"os.PathLike[str]), a dict or None, not {type(scenario).__name__}"
     )
 
 
 def _table(columns: Columns) -> Any:
     try:
         import pandas as pd  # type: ignore[import-untyped, unused-ignore]
-    except ImportError:
-        raise InputError("a table needs pandas (pip install pandas)") from None
+    except ImportError as e:
+        raise ImportError(
+            "a table needs pandas, which is not installed: pip install pandas"
+        ) from e
     return pd.DataFrame(columns)
 
 
@@ -96,10 +100,10 @@ class ClimbResult:
 
     def table(self, name: str = "poses") -> Any:
         """``commands``, ``poses`` or ``forces`` as a pandas DataFrame (pandas must be
-        installed)."""
+        installed: without it this raises :class:`ImportError`)."""
         tables = {"commands": self.commands, "poses": self.poses, "forces": self.forces}
-        if name not in tables:
-            raise InputError(f"table {name!r} must be 'commands', 'poses' or 'forces'")
+        if not isinstance(name, str) or name not in tables:
+            raise InputError(f"name = {shown(name)} must be 'commands', 'poses' or 'forces'")
         return _table(tables[name])
 
     def __reduce__(self) -> Any:
@@ -121,7 +125,8 @@ class SuspensionResult:
     scene: Dict[str, Any] = field(default_factory=dict)
 
     def table(self) -> Any:
-        """``timeseries`` as a pandas DataFrame (pandas must be installed)."""
+        """``timeseries`` as a pandas DataFrame (pandas must be installed: without it this
+        raises :class:`ImportError`)."""
         return _table(self.timeseries)
 
     def view(self, points: int = 24) -> Dict[str, Any]:
@@ -155,7 +160,7 @@ class SuspensionResult:
                 cols(["base_rx_deg", "base_ry_deg", "base_rz_deg"]),
                 cols(["platform_ex_m", "platform_ey_m", "platform_ez_m"]),
                 cols(["platform_rx_deg", "platform_ry_deg", "platform_rz_deg"]),
-                int(points),
+                points,
                 np.ascontiguousarray(np.asarray(ts["time_s"], dtype=float)),
             )
         )
@@ -178,8 +183,10 @@ def climb(
     """Runs the climbing robot on a structure it does not know, as ``stewart climb``
     does: ``scenario`` (``palm``, ``pipe``, ``elbow``, ``helix``, ``random-palm``, a
     file or a dict), ``structure`` replacing the scenario's (a structure file or dict),
-    ``seed``, ``fk`` (``newton`` or ``constraints``) and ``predictor`` (``axis`` or
-    ``paper``) overriding the scenario's.
+    ``seed`` (an integer in [0, 2**64 - 1]), ``fk`` (``newton`` or ``constraints``)
+    and ``predictor`` (``axis`` or ``paper``) overriding the scenario's. An argument of
+    the wrong type or out of range is an :class:`~stewart.InputError` naming it
+    (``seed = -1 must be an integer in [0, 18446744073709551615]``).
 
     >>> import stewart
     >>> r = stewart.climb({"name": "short", "structure": {"kind": "straight",
@@ -198,8 +205,13 @@ def climb(
     s_value: Optional[str] = None
     if isinstance(structure, Mapping):
         s_kind, s_value = "text", to_toml(structure)
+    elif isinstance(structure, (str, os.PathLike)):
+        s_kind, s_value = "path", fspath("structure", structure)
     elif structure is not None:
-        s_kind, s_value = "path", os.fspath(structure)
+        raise InputError(
+            f"structure = {shown(structure)} must be a structure file's path (a str or an "
+            f"os.PathLike[str]), a dict or None, not {type(structure).__name__}"
+        )
     d = _native.climb(kind, value, origin, s_kind, s_value, seed, fk, predictor)
     return ClimbResult(
         summary=json.loads(d["summary_json"]),
@@ -221,8 +233,9 @@ def suspension(
     """Runs the receiver platform on the cable-suspended cabin in the wind, as
     ``stewart suspension`` does: ``scenario`` (``fast-feed``, ``fast-feed-tracking``,
     ``fast-feed-chain``, a file or a dict), ``controller`` (``none``, ``pd``,
-    ``pd-predict``, ``kalman`` or ``fused``), ``seed`` and
-    ``duration`` (s) overriding the scenario's.
+    ``pd-predict``, ``kalman`` or ``fused``), ``seed`` (an integer in [0, 2**64 - 1])
+    and ``duration`` (a number of seconds, not a string or a bool) overriding the
+    scenario's; anything else is an :class:`~stewart.InputError` naming the argument.
 
     >>> import stewart
     >>> r = stewart.suspension(controller="pd-predict", duration=2.0)
@@ -230,9 +243,7 @@ def suspension(
     ('pd-predict', True)
     """
     kind, value, origin = _source(scenario, "scenario")
-    d = _native.suspension(
-        kind, value, origin, controller, seed, None if duration is None else float(duration)
-    )
+    d = _native.suspension(kind, value, origin, controller, seed, duration)
     scene = _wrap_scene(d["scene"])
     scene["source"] = (kind, value, origin)
     return SuspensionResult(
@@ -265,12 +276,12 @@ def export_mjcf(
     g = None if scenario is not None and geometry is None else as_geometry(geometry)
     return _native.export_mjcf(
         None if g is None else g._native,
-        None if scenario is None else os.fspath(scenario),
+        scenario,
         actuators,
         kp,
         kv,
         base,
-        float(timestep),
+        timestep,
     )
 
 

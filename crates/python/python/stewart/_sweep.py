@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Any, Iterable, List, Mapping, Optional, Union
 
 from ._simulations import ClimbResult, Scenario, SuspensionResult, climb, suspension
+from ._args import shown
 from .errors import InputError
 
 __all__ = ["ClimbJob", "SuspensionJob", "Job", "sweep", "run_job"]
@@ -80,7 +81,17 @@ def sweep(
     >>> [r.summary["seed"] for r in stewart.sweep(jobs)]
     [1, 2]
     """
-    jobs = list(jobs)
+    try:
+        jobs = list(jobs)
+    except TypeError:
+        raise InputError(
+            f"jobs = {shown(jobs)} must be an iterable of jobs, not {type(jobs).__name__}"
+        ) from None
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise InputError(
+            f"executor = {shown(executor)} must be a concurrent.futures.Executor "
+            f"(with submit), not {type(executor).__name__}"
+        )
     for j in jobs:
         if not isinstance(j, (ClimbJob, SuspensionJob)):
             raise InputError(
