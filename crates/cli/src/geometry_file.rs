@@ -53,6 +53,33 @@ pub fn parse_numbers<const N: usize>(text: &str, option: &str, what: &str) -> Cl
     Ok(out)
 }
 
+/// Parses `x,y,z,roll,pitch,yaw` (metres, degrees), each within its declared range
+/// (`stewart_kinematics::param::geometry::POSITION`, `ANGLE_DEG`): the same ranges as a
+/// batch row's guess columns.
+pub fn parse_pose(text: &str, option: &str) -> CliResult<[f64; 6]> {
+    use stewart_kinematics::param::geometry::{ANGLE_DEG, POSITION};
+    let v = parse_numbers::<6>(text, option, "x,y,z,roll,pitch,yaw")?;
+    for (k, name) in ["x", "y", "z", "roll", "pitch", "yaw"].iter().enumerate() {
+        let p = if k < 3 { POSITION } else { ANGLE_DEG };
+        p.check_as(&format!("{option}: {name}"), v[k])
+            .map_err(|e| CliError::input(e.to_string()))?;
+    }
+    Ok(v)
+}
+
+/// Parses `l1,...,l6`, each a leg length within its declared range
+/// (`stewart_kinematics::param::geometry::LENGTH`): the same range as a batch row's.
+pub fn parse_lengths(text: &str, option: &str) -> CliResult<[f64; 6]> {
+    use stewart_kinematics::param::geometry::LENGTH;
+    let v = parse_numbers::<6>(text, option, "l1,...,l6")?;
+    for (k, l) in v.iter().enumerate() {
+        LENGTH
+            .check_as(&format!("{option}: l{}", k + 1), *l)
+            .map_err(|e| CliError::input(e.to_string()))?;
+    }
+    Ok(v)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -108,7 +108,7 @@ struct IkOutput {
 pub fn run(args: &IkArgs) -> CliResult {
     let g = load_geometry(args.geometry.as_deref())?;
     let limits = args.limits.limits(&g)?;
-    let v = parse_numbers::<6>(&args.pose, "--pose", "x,y,z,roll,pitch,yaw")?;
+    let v = crate::geometry_file::parse_pose(&args.pose, "--pose")?;
     let p = pose::from_xyz_rpy_deg(v);
     let lengths = leg_lengths(&g, &p);
     if let Some((i, l)) = lengths.iter().enumerate().find(|(_, l)| !l.is_finite()) {

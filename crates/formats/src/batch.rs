@@ -33,6 +33,9 @@
 //! ```
 
 use crate::text::quote;
+use stewart_kinematics::fmt::number;
+use stewart_kinematics::param::{geometry, Param};
+use stewart_kinematics::MAX_SIZE;
 
 /// The most bytes of one line of a batch table, its end of line excluded.
 pub const MAX_LINE_BYTES: usize = 4096;
@@ -168,6 +171,21 @@ fn hint(cell: &[u8]) -> &'static str {
 }
 
 /// Checks the value of column `k` (from 0) of a row.
+/// The names of a row's twelve columns.
+const COLUMN_NAMES: [&str; 12] = [
+    "l1", "l2", "l3", "l4", "l5", "l6", "x", "y", "z", "roll", "pitch", "yaw",
+];
+
+/// The declared range of column `k`: a leg length, a coordinate of the guessed position
+/// or an angle of the guessed orientation (the ranges of `--lengths` and `--guess`).
+fn column_param(k: usize) -> Param {
+    match k {
+        0..6 => geometry::LENGTH,
+        6..9 => geometry::POSITION,
+        _ => geometry::ANGLE_DEG,
+    }
+}
+
 fn check_value(k: usize, x: f64, shown: impl FnOnce() -> String) -> Result<f64, RowError> {
     if !x.is_finite() {
         return Err(error(
@@ -175,14 +193,11 @@ fn check_value(k: usize, x: f64, shown: impl FnOnce() -> String) -> Result<f64, 
             format!("{} must be a finite number", shown()),
         ));
     }
-    if k < 6 && x <= 0.0 {
+    let p = column_param(k);
+    if !p.contains(x) {
         return Err(error(
             Some(k + 1),
-            format!(
-                "l{} = {} must be > 0 (a leg length in metres)",
-                k + 1,
-                shown()
-            ),
+            format!("{} = {} {}", COLUMN_NAMES[k], shown(), p.requirement()),
         ));
     }
     Ok(x)
@@ -238,7 +253,10 @@ fn parse_row_fast(line: &[u8]) -> Option<Row> {
         while i < line.len() && blank(line[i]) {
             i += 1;
         }
-        if !(x.is_finite() && (n >= 6 || x > 0.0)) {
+        // The declared ranges of check_value: (0, MAX_SIZE] for a length, ±MAX_SIZE for a
+        // coordinate, ±360 for an angle (NaN fails every comparison).
+        let hi = if n < 9 { MAX_SIZE } else { 360.0 };
+        if !(x.abs() <= hi && (n >= 6 || x > 0.0)) {
             return None;
         }
         v[n] = x;
@@ -346,7 +364,7 @@ pub fn row_from_values(v: &[f64]) -> Result<Row, RowError> {
         return Err(column_count_error(v.len()));
     }
     for (k, &x) in v.iter().enumerate() {
-        check_value(k, x, || format!("{x:e}"))?;
+        check_value(k, x, || number(x))?;
     }
     Ok(Row {
         lengths: std::array::from_fn(|i| v[i]),
@@ -777,7 +795,10 @@ mod tests {
             ("0.6,0.6,0.6,0.6,0.6,0.6,0,0,0,0,0,0,0", "line 1: expected 6 columns l1..l6 (optionally followed by 6 guess columns x,y,z,roll,pitch,yaw), got 13"),
             ("0.6,0.6,,0.6,0.6,0.6", "line 1: column 3: empty cell"),
             ("0.6,0.6,nan,0.6,0.6,0.6", "line 1: column 3: \"nan\" must be a finite number"),
-            ("0.6,0.6,0.6,-0.6,0.6,0.6", "line 1: column 4: l4 = \"-0.6\" must be > 0"),
+            ("0.6,0.6,0.6,-0.6,0.6,0.6", "line 1: column 4: l4 = \"-0.6\" must be a finite number in (0, 1000000] m"),
+            ("1e300,0.6,0.6,0.6,0.6,0.6", "line 1: column 1: l1 = \"1e300\" must be a finite number in (0, 1000000] m"),
+            ("0.6,0.6,0.6,0.6,0.6,0.6,1e300,0,0.6,0,0,0", "line 1: column 7: x = \"1e300\" must be a finite number in [-1000000, 1000000] m"),
+            ("0.6,0.6,0.6,0.6,0.6,0.6,0,0,0.6,0,0,1e7", "line 1: column 12: yaw = \"1e7\" must be a finite number in [-360, 360] deg"),
             ("0.6,0.6,0.6,0.6,0.6,0.6,0,0,inf,0,0,0", "line 1: column 9: \"inf\" must be a finite number"),
         ] {
             let e = parse_text(text.as_bytes()).unwrap_err().to_string();
@@ -905,7 +926,7 @@ mod tests {
         let e = npy_row(&bytes).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "column 5: l5 = 0e0 must be > 0 (a leg length in metres)"
+            "column 5: l5 = 0 must be a finite number in (0, 1000000] m"
         );
         let ok: Vec<u8> = [0.6f64; 12].iter().flat_map(|x| x.to_le_bytes()).collect();
         assert_eq!(npy_row(&ok).unwrap().guess, Some([0.6; 6]));

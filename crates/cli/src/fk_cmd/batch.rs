@@ -24,7 +24,6 @@
 
 use super::{check_limits, FkArgs, Method};
 use crate::error::{CliError, CliResult};
-use crate::geometry_file::parse_numbers;
 use crate::output::{json_string, stdout_error, AtomicFile};
 use crossbeam_channel::{bounded, Receiver, Sender};
 use serde::Serialize;
@@ -410,8 +409,9 @@ impl Reader<'_> {
 /// Whether six leg lengths pass every check of a row ([`table::npy_row`]: finite and
 /// > 0) and of the geometry's limits ([`check_limits`]), in one pass without a message.
 fn plain_lengths(l: &[f64; 6], limits: Option<stewart_kinematics::LegLimits>) -> bool {
-    // Without limits, `x <= f64::MAX` refuses the infinities; NaN fails every comparison.
-    let (lo, hi) = limits.map_or((0.0, f64::MAX), |m| (m.min, m.max));
+    // Without limits, the declared range of a length, (0, MAX_SIZE]; NaN fails every
+    // comparison.
+    let (lo, hi) = limits.map_or((0.0, stewart_kinematics::MAX_SIZE), |m| (m.min, m.max));
     let ok = |x: f64| x > 0.0 && x >= lo && x <= hi;
     l.iter().fold(true, |all, &x| all & ok(x))
 }
@@ -914,7 +914,7 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
     }
     let first_guess = match &args.guess {
         Some(s) => {
-            pose::from_xyz_rpy_deg(parse_numbers::<6>(s, "--guess", "x,y,z,roll,pitch,yaw")?)
+            pose::from_xyz_rpy_deg(crate::geometry_file::parse_pose(s, "--guess")?)
         }
         None => g.home_pose(),
     };

@@ -3,7 +3,7 @@
 mod batch;
 
 use crate::error::{CliError, CliResult};
-use crate::geometry_file::{load_geometry, parse_numbers};
+use crate::geometry_file::{load_geometry, parse_lengths, parse_pose};
 use crate::output::json_string;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -148,21 +148,14 @@ pub fn run(args: &FkArgs) -> CliResult {
             "give --lengths l1,...,l6 or --batch FILE.csv",
         ));
     };
-    let lengths = parse_numbers::<6>(text, "--lengths", "l1,...,l6")?;
-    if let Some((i, l)) = lengths.iter().enumerate().find(|(_, l)| **l <= 0.0) {
-        return Err(CliError::input(format!(
-            "--lengths: l{} = {} must be > 0",
-            i + 1,
-            number(*l)
-        )));
-    }
+    let lengths = parse_lengths(text, "--lengths")?;
     check_limits(&g, &lengths).map_err(|e| CliError::input(format!("--lengths: {e}")))?;
     if args.complex && args.method != Method::All {
         return Err(CliError::input("--complex goes with --method all"));
     }
     let guess = match &args.guess {
         Some(s) => {
-            pose::from_xyz_rpy_deg(parse_numbers::<6>(s, "--guess", "x,y,z,roll,pitch,yaw")?)
+            pose::from_xyz_rpy_deg(parse_pose(s, "--guess")?)
         }
         None => g.home_pose(),
     };
