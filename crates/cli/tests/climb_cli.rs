@@ -905,7 +905,7 @@ fn replay_refuses_a_tampered_log_with_its_line_and_column() {
         ("legs_condition", "legs_condition", plus(0.05)),
         ("ring1_x", "estimate_error_m", plus(1e-3)),
     ] {
-        let dir = tampered(run.path(), |l| set_cell(l, name, 6, &edit));
+        let dir = tampered(run.path(), |l| set_cell(l, name, 6, edit));
         let (code, v, err) = replay_json(dir.path(), &[]);
         assert_eq!(code, Some(1), "{name}: {err}");
         assert_eq!(v["first_difference"]["line"], 7, "{name}: {v}");

@@ -223,7 +223,9 @@ mod tests {
         let text = format!("{RINGS}[car]\nmass = 10\ninertia = [1, 1, 5]\nposition = [0, 0, 0]\ndrag_area = [0, 0, 0]\n");
         let e = parse(&text, "p.toml").unwrap_err().to_string();
         assert!(
-            e.starts_with("p.toml: line 8: car.inertia[2] = 5 must not exceed the sum of the other two"),
+            e.starts_with(
+                "p.toml: line 8: car.inertia[2] = 5 must not exceed the sum of the other two"
+            ),
             "{e}"
         );
     }

@@ -913,9 +913,7 @@ pub fn run(args: &FkArgs, g: &Geometry, path: &Path) -> CliResult {
         ));
     }
     let first_guess = match &args.guess {
-        Some(s) => {
-            pose::from_xyz_rpy_deg(crate::geometry_file::parse_pose(s, "--guess")?)
-        }
+        Some(s) => pose::from_xyz_rpy_deg(crate::geometry_file::parse_pose(s, "--guess")?),
         None => g.home_pose(),
     };
     let workers = threads(args.threads)?;

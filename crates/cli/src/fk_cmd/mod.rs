@@ -154,9 +154,7 @@ pub fn run(args: &FkArgs) -> CliResult {
         return Err(CliError::input("--complex goes with --method all"));
     }
     let guess = match &args.guess {
-        Some(s) => {
-            pose::from_xyz_rpy_deg(parse_pose(s, "--guess")?)
-        }
+        Some(s) => pose::from_xyz_rpy_deg(parse_pose(s, "--guess")?),
         None => g.home_pose(),
     };
     let out = solve(&g, &lengths, &guess, args.method, args.complex)?;
