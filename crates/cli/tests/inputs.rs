@@ -566,3 +566,42 @@ fn waypoints_too_close_for_a_run_are_refused() {
         "tracking.waypoint_s = 1e-9 must be at least 0.1",
     );
 }
+
+#[test]
+fn a_cable_without_a_span_and_a_centre_of_pressure_off_its_body_are_bad_input() {
+    // No NaN in a message: a cable of zero length, or one hanging straight down, is named.
+    for (to, needle) in [
+        (
+            "anchor = [1.4489, 0.3882, 150.5]",
+            "cables[0].anchor: is 0 m from the cable's attachment",
+        ),
+        (
+            "anchor = [1.4489, 0.3882, 330.5]",
+            "cables[0].anchor: is straight above or below the cable's attachment",
+        ),
+    ] {
+        let text = edit(FAST, "anchor = [212.132, 212.132, 330.0]", to);
+        let e = one_line_error(
+            stewart().args([
+                "suspension",
+                "--duration",
+                "1",
+                "--scenario",
+                &path(&toml_file(&text)),
+            ]),
+            2,
+            needle,
+        );
+        assert!(!e.contains("NaN"), "{e}");
+    }
+    let text = edit(
+        FAST,
+        "center_of_pressure = [0.0, 0.0, 0.0]",
+        "center_of_pressure = [0.0, 0.0, 1e5]",
+    );
+    suspension_error(
+        &text,
+        &["--duration", "1"],
+        "car.center_of_pressure[2] = 100000 must be of magnitude at most 100",
+    );
+}

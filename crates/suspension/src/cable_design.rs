@@ -16,6 +16,7 @@ use crate::catenary::hung;
 use crate::config::CableSpec;
 use crate::error::SuspensionError;
 use nalgebra::{DMatrix, DVector, Isometry3, Point3, Vector3};
+use stewart_kinematics::fmt::number;
 
 /// The cables cut for the design position, with their tensions at the car there.
 #[derive(Clone, Debug)]
@@ -122,6 +123,33 @@ fn stabilizer(
     Err(fail())
 }
 
+/// The shortest cable a layout may have, anchor to attachment at the design position, m.
+pub const MIN_CABLE_SPAN: f64 = 1e-3;
+
+/// Each cable spans at least [`MIN_CABLE_SPAN`] and has a horizontal span (a catenary has
+/// no vertical form), so that no direction below is undefined.
+fn check_spans(sites: &[Site]) -> Result<(), SuspensionError> {
+    for (i, s) in sites.iter().enumerate() {
+        let span = s.chord.norm();
+        if !(span >= MIN_CABLE_SPAN) {
+            return Err(layout(
+                format!("cables[{i}].anchor"),
+                format!(
+                    "is {} m from the cable's attachment at the design position: a cable must span at least {MIN_CABLE_SPAN} m",
+                    number(span)
+                ),
+            ));
+        }
+        if !(s.l >= 1e-9 * span) {
+            return Err(layout(
+                format!("cables[{i}].anchor"),
+                "is straight above or below the cable's attachment: the cable needs a horizontal span".into(),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Cuts the cables of `specs` so that their forces balance the assembly's gravity force
 /// `gravity_force` and moment `gravity_moment` (about the car's centre of mass) with the
 /// car at `car`; `g` turns mass per length into weight.
@@ -134,6 +162,7 @@ pub fn cut(
 ) -> Result<CutCables, SuspensionError> {
     let rc = car.translation.vector;
     let sites: Vec<Site> = specs.iter().map(|c| site(c, car)).collect();
+    check_spans(&sites)?;
     let susp: Vec<usize> = (0..specs.len())
         .filter(|&i| specs[i].kind == CableKind::Suspension)
         .collect();
@@ -221,11 +250,19 @@ pub fn cut(
             } else {
                 x[i] - dx[j]
             };
-            if next.is_nan() || next <= 0.0 {
+            if next.is_nan() {
+                return Err(layout(
+                    format!("cables[{i}]"),
+                    "has no tension that holds the car (the design equations have no solution)"
+                        .into(),
+                ));
+            }
+            if next <= 0.0 {
                 return Err(layout(
                     format!("cables[{i}]"),
                     format!(
-                        "would need a tension of {next:.1} N to hold the car; a cable can only pull"
+                        "would need a tension of {} N to hold the car; a cable can only pull",
+                        number(next)
                     ),
                 ));
             }

@@ -571,6 +571,9 @@ pub mod limits {
     pub const POSITION: f64 = 1e5;
     /// Largest drag area `C_d A`, m².
     pub const DRAG_AREA: f64 = 1e5;
+    /// Largest coordinate of a body's centre of pressure from its centre of mass, m: it
+    /// lies on the body (FAST's cabin is 13 m across; a feed platform is a few metres).
+    pub const CENTER_OF_PRESSURE: f64 = 100.0;
     /// Largest gravity, m/s².
     pub const GRAVITY: f64 = 100.0;
     /// Largest air density, kg/m³.
@@ -640,7 +643,11 @@ impl CarSpec {
         body_moments("car.inertia", self.inertia)?;
         bounded3("car.position", self.position, POSITION)?;
         non_negative3("car.drag_area", self.drag_area, DRAG_AREA)?;
-        bounded3("car.center_of_pressure", self.center_of_pressure, POSITION)?;
+        bounded3(
+            "car.center_of_pressure",
+            self.center_of_pressure,
+            CENTER_OF_PRESSURE,
+        )?;
         Ok(())
     }
 }
@@ -657,7 +664,7 @@ impl PlatformSpec {
         bounded3(
             "platform.center_of_pressure",
             self.center_of_pressure,
-            POSITION,
+            CENTER_OF_PRESSURE,
         )?;
         Ok(())
     }
