@@ -131,7 +131,7 @@ pub const MIN_CABLE_SPAN: f64 = 1e-3;
 fn check_spans(sites: &[Site]) -> Result<(), SuspensionError> {
     for (i, s) in sites.iter().enumerate() {
         let span = s.chord.norm();
-        if !(span >= MIN_CABLE_SPAN) {
+        if span.is_nan() || span < MIN_CABLE_SPAN {
             return Err(layout(
                 format!("cables[{i}].anchor"),
                 format!(
@@ -140,7 +140,7 @@ fn check_spans(sites: &[Site]) -> Result<(), SuspensionError> {
                 ),
             ));
         }
-        if !(s.l >= 1e-9 * span) {
+        if s.l.is_nan() || s.l < 1e-9 * span {
             return Err(layout(
                 format!("cables[{i}].anchor"),
                 "is straight above or below the cable's attachment: the cable needs a horizontal span".into(),
