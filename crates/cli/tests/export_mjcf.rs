@@ -143,6 +143,17 @@ fn bad_input_exits_2_with_one_line_naming_it() {
         "--kp",
     );
     fails_with(&["export", "mjcf", "--timestep", "0"], 2, "timestep = 0");
+    // The servo's gains through their declared ranges (`stewart_mjcf::KP`, `KV`).
+    fails_with(
+        &["export", "mjcf", "--kp", "1e308"],
+        2,
+        "--kp = 1e308 must be a finite number in (0, 1e12] N/m",
+    );
+    fails_with(
+        &["export", "mjcf", "--kv", "1e11"],
+        2,
+        "--kv = 1e11 must be a finite number in [0, 1e10] N·s/m",
+    );
 }
 
 #[test]

@@ -401,7 +401,7 @@ fn export_refuses_what_suspension_refuses() {
     one_line_error(
         stewart().args(["export", "mjcf", "--timestep", "1e300"]),
         2,
-        "--timestep = 1e300 must be in [1e-6, 0.01] s",
+        "--timestep = 1e300 must be a finite number in [1e-6, 0.01] s",
     );
 }
 

@@ -9,8 +9,9 @@
 //! explicitly (`inertiafromgeom="false"`); geoms are for display only (no contacts).
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use stewart_kinematics::param::Param;
 
-use crate::error::{finite, positive, MjcfError};
+use crate::error::MjcfError;
 use crate::inertia::RigidInertia;
 use crate::model::{Base, Model};
 use crate::names;
@@ -66,6 +67,31 @@ pub const MAX_TIMESTEP: f64 = 0.01;
 /// Smallest time step accepted, s (the suspension's fastest servo rate is 100 kHz).
 pub const MIN_TIMESTEP: f64 = 1e-6;
 
+/// The declared range of `timestep` (`--timestep`, Python's `timestep`).
+pub const TIMESTEP: Param = Param::closed(
+    "timestep",
+    "s",
+    MIN_TIMESTEP,
+    MAX_TIMESTEP,
+    "the loop closures hold the legs to the platform only with steps up to 0.01 s",
+);
+/// The declared range of a position servo's stiffness `kp` (`--kp`).
+pub const KP: Param = Param::above(
+    "kp",
+    "N/m",
+    0.0,
+    1e12,
+    "(2π f)² m / 6 stays below 1e12 N/m for a 1 kHz servo on 100 t",
+);
+/// The declared range of a position servo's damping `kv` (`--kv`).
+pub const KV: Param = Param::closed(
+    "kv",
+    "N·s/m",
+    0.0,
+    1e10,
+    "critical damping 2 √(kp m / 6) of the stiffest servo on 100 t is below 1e9 N·s/m",
+);
+
 /// Impedance of the loop-closure constraints: MuJoCo's stiffest, `d = 0.9999` everywhere
 /// (`solimp = "0.9999 0.9999 0.001 0.5 2"`).
 pub const EQUALITY_SOLIMP: [f64; 5] = [0.9999, 0.9999, 0.001, 0.5, 2.0];
@@ -81,24 +107,17 @@ impl MjcfOptions {
     }
 
     fn validate(&self) -> Result<(), MjcfError> {
-        positive("timestep", self.timestep)?;
-        if !(MIN_TIMESTEP..=MAX_TIMESTEP).contains(&self.timestep) {
-            return Err(MjcfError::Invalid {
-                field: "timestep".to_string(),
-                value: self.timestep,
-                why: format!("must be in [{MIN_TIMESTEP:e}, {MAX_TIMESTEP}] s"),
-            });
-        }
+        let declared = |p: Param, v: f64| {
+            p.check(v).map(|_| ()).map_err(|e| MjcfError::Invalid {
+                field: e.field,
+                value: v,
+                why: e.requirement,
+            })
+        };
+        declared(TIMESTEP, self.timestep)?;
         if let Actuators::Position { kp, kv } = self.actuators {
-            positive("kp", kp)?;
-            finite("kv", &[kv])?;
-            if kv < 0.0 {
-                return Err(MjcfError::Invalid {
-                    field: "kv".to_string(),
-                    value: kv,
-                    why: "must be >= 0".to_string(),
-                });
-            }
+            declared(KP, kp)?;
+            declared(KV, kv)?;
         }
         Ok(())
     }

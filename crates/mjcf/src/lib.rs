@@ -46,6 +46,7 @@ mod xml;
 pub use error::MjcfError;
 pub use export::{
     to_mjcf, Actuators, MjcfOptions, DEFAULT_SERVO_FREQUENCY_HZ, DEFAULT_TIMESTEP, EQUALITY_SOLIMP,
+    KP, KV, TIMESTEP,
 };
 pub use inertia::{
     LegBody, MassModel, RigidInertia, ALUMINIUM_DENSITY, CLOSED_LENGTH_WITHOUT_LIMITS,

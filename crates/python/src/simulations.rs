@@ -630,16 +630,9 @@ pub fn export_mjcf<'py>(
             return Err(Fail::input(format!("base = {other:?} must be fixed or springs")).into())
         }
     };
-    let check = |name: &str, v: f64, inclusive: bool| -> Res<()> {
-        if v.is_finite() && (v > 0.0 || (inclusive && v == 0.0)) {
-            Ok(())
-        } else {
-            Err(Fail::input(format!(
-                "{name} = {v} must be a finite number {} 0",
-                if inclusive { ">=" } else { ">" }
-            )))
-        }
-    };
+    stewart_mjcf::TIMESTEP
+        .check(timestep)
+        .map_err(|e| Fail::input(e.to_string()))?;
     let actuators = match actuators.as_str() {
         "force" => {
             if kp.is_some() || kv.is_some() {
@@ -655,8 +648,9 @@ pub fn export_mjcf<'py>(
                 );
             };
             let (kp, kv) = (kp.unwrap_or(kp0), kv.unwrap_or(kv0));
-            check("kp", kp, false)?;
-            check("kv", kv, true)?;
+            for (p, v) in [(stewart_mjcf::KP, kp), (stewart_mjcf::KV, kv)] {
+                p.check(v).map_err(|e| Fail::input(e.to_string()))?;
+            }
             Actuators::Position { kp, kv }
         }
         other => {

@@ -110,7 +110,7 @@ def test_numbers_of_every_real_type_are_taken() -> None:
         ("max_joint_angle_deg", lambda: stewart.ik(G, HOME, max_joint_angle_deg=math.nan), "must be a finite number in [0.1, 180] deg"),
         ("duration", lambda: stewart.suspension(duration=math.nan), "must be a number of seconds"),
         ("duration", lambda: stewart.suspension(duration=math.inf), "must be a number of seconds"),
-        ("kp", lambda: stewart.export_mjcf(G, kp=math.inf), "must be a finite number > 0"),
+        ("kp", lambda: stewart.export_mjcf(G, kp=math.inf), "must be a finite number in (0, 1e12] N/m"),
         ("min_length", lambda: stewart.Geometry.from_joints(G.base, G.platform, math.nan, 0.85), "must be a finite number > 0"),
         ("max_length", lambda: stewart.Geometry.from_joints(G.base, G.platform, 0.45, 0.3), "must be a finite number > min_length"),
         ("points", lambda: stewart.suspension(duration=0.5).view(points=1), "must be an integer in [2, 1000]"),

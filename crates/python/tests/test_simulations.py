@@ -132,7 +132,7 @@ def test_export_mjcf_is_the_binary_output(binary: Bin, tmp_path) -> None:
     assert stewart.export_mjcf() == r.stdout
     r = binary.run("export", "mjcf", "--scenario", "fast-feed", "--actuators", "force", "--base", "springs")
     assert stewart.export_mjcf(scenario="fast-feed", actuators="force", base="springs") == r.stdout
-    with pytest.raises(stewart.InputError, match="kp = -1 must be a finite number > 0"):
+    with pytest.raises(stewart.InputError, match=r"kp = -1 must be a finite number in \(0, 1e12\] N/m"):
         stewart.export_mjcf(kp=-1)
 
 

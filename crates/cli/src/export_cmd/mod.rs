@@ -162,24 +162,18 @@ fn actuators(args: &MjcfArgs, model: &Model) -> CliResult<Actuators> {
             };
             let kp = args.kp.unwrap_or(kp);
             let kv = args.kv.unwrap_or(kv);
-            check("--kp", kp, 0.0, false)?;
-            check("--kv", kv, 0.0, true)?;
+            declared(stewart_mjcf::KP.named("--kp"), kp)?;
+            declared(stewart_mjcf::KV.named("--kv"), kv)?;
             Ok(Actuators::Position { kp, kv })
         }
     }
 }
 
-/// `value` must be finite and `> min` (or `>= min` when `inclusive`).
-fn check(option: &str, value: f64, min: f64, inclusive: bool) -> CliResult {
-    let ok = value.is_finite() && (value > min || (inclusive && value == min));
-    if ok {
-        Ok(())
-    } else {
-        let rel = if inclusive { ">=" } else { ">" };
-        Err(CliError::input(format!(
-            "{option} = {value} must be a finite number {rel} {min}"
-        )))
-    }
+/// `value` within its declared range, the error naming the option.
+fn declared(p: stewart_kinematics::param::Param, value: f64) -> CliResult {
+    p.check(value)
+        .map(|_| ())
+        .map_err(|e| CliError::input(e.to_string()))
 }
 
 /// Largest number of reference poses or states.
@@ -188,13 +182,16 @@ const MAX_CASES: usize = 1000;
 const MAX_DURATION: f64 = 10.0;
 
 fn write_reference(args: &MjcfArgs, model: &Model, path: &Path) -> CliResult {
-    check("--duration", args.duration, 0.0, false)?;
-    if args.duration > MAX_DURATION {
-        return Err(CliError::input(format!(
-            "--duration = {} must be at most {MAX_DURATION} s",
-            args.duration
-        )));
-    }
+    declared(
+        stewart_kinematics::param::Param::above(
+            "--duration",
+            "s",
+            0.0,
+            MAX_DURATION,
+            "a reference trajectory",
+        ),
+        args.duration,
+    )?;
     for (option, n) in [("--poses", args.poses), ("--states", args.states)] {
         if n > MAX_CASES {
             return Err(CliError::input(format!(
@@ -202,7 +199,7 @@ fn write_reference(args: &MjcfArgs, model: &Model, path: &Path) -> CliResult {
             )));
         }
     }
-    check("--timestep", args.timestep, 0.0, false)?;
+    declared(stewart_mjcf::TIMESTEP.named("--timestep"), args.timestep)?;
     let options = ReferenceOptions {
         seed: args.seed,
         poses: args.poses,
