@@ -11,8 +11,9 @@
 //! ```
 
 use crate::error::Result;
+use crate::names::opt_name;
 use crate::reader::{range_message, Doc, Lines, Section};
-use crate::text::{quote, read_text_capped};
+use crate::text::read_text_capped;
 use crate::FormatError;
 use std::path::Path;
 use stewart_climb::config::RecordedCommands;
@@ -21,10 +22,11 @@ use stewart_climb::rings::Ring;
 use stewart_climb::structure::Structure;
 use stewart_climb::{ClimbConfig, ClimbError, FkMethod, Predictor, Robot, StepRule};
 
+pub use crate::names::MAX_NAME_CHARS;
+
 /// Largest scenario file read, bytes (1 MiB; the built-in ones are a few kilobytes).
 pub const MAX_BYTES: u64 = 1 << 20;
-/// Longest `name` and `description`, characters.
-pub const MAX_NAME_CHARS: usize = 200;
+
 /// A climbing scenario, validated.
 #[derive(Debug, Clone)]
 pub struct ClimbScenario {
@@ -59,98 +61,17 @@ pub fn load(path: &Path) -> Result<ClimbScenario> {
     parse(&text, &path.display().to_string(), &stem)
 }
 
+/// Reads a climbing scenario, stage by stage in the order of the checks: the names and
+/// seed, `[structure]`, the robot, the climb, then the whole (the robot and the climb's
+/// settings validated, the structure through the rings, the recorded commands bounded).
 pub(crate) fn read(doc: &Doc, default_name: &str) -> Result<ClimbScenario> {
     let mut root = doc.root();
-    let name = text_key(&mut root, "name")?.unwrap_or_else(|| default_name.to_string());
-    let _ = text_key(&mut root, "description")?;
+    let name = opt_name(&mut root, "name")?.unwrap_or_else(|| default_name.to_string());
+    let _ = opt_name(&mut root, "description")?;
     let seed = root.opt_seed("seed")?;
-    let structure = {
-        let mut t = root.table("structure")?;
-        let s = crate::structure::read(&mut t)?;
-        t.finish()?;
-        s
-    };
-    let mut robot = Robot::builtin();
-    if let Some(mut r) = root.opt_table("robot")? {
-        robot.geometry = crate::geometry::read(&mut r)?;
-        r.finish()?;
-    }
-    if let Some(mut t) = root.opt_table("ring")? {
-        set(&mut t, "inner_radius", &mut robot.ring.inner_radius)?;
-        set(&mut t, "thickness", &mut robot.ring.thickness)?;
-        set(&mut t, "clamp_min_radius", &mut robot.ring.clamp_min_radius)?;
-        set(&mut t, "leg_radius", &mut robot.leg_radius)?;
-        t.finish()?;
-    }
-    if let Some(mut t) = root.opt_table("joint_limits")? {
-        set(&mut t, "universal_deg", &mut robot.joints.universal_deg)?;
-        set(&mut t, "spherical_deg", &mut robot.joints.spherical_deg)?;
-        t.finish()?;
-    }
-    if let Some(mut t) = root.opt_table("sensors")? {
-        let r = &mut robot.rangers;
-        set(&mut t, "mount_radius", &mut r.mount_radius)?;
-        if let Some(a) = t.opt_array::<3>("azimuths_deg")? {
-            r.azimuths_deg = a;
-        }
-        set(&mut t, "noise_sigma", &mut r.noise_sigma)?;
-        set(&mut t, "resolution", &mut r.resolution)?;
-        set(&mut t, "min_range", &mut r.min_range)?;
-        set(&mut t, "max_range", &mut r.max_range)?;
-        set(&mut t, "beam_half_angle_deg", &mut r.beam_half_angle_deg)?;
-        set(
-            &mut t,
-            "lost_echo_probability",
-            &mut r.lost_echo_probability,
-        )?;
-        if let Some(g) = t.opt_bool("ground")? {
-            r.ground = g;
-        }
-        set(&mut t, "ground_max_range", &mut r.ground_max_range)?;
-        t.finish()?;
-    }
-    if let Some(mut t) = root.opt_table("encoders")? {
-        set(&mut t, "noise_sigma", &mut robot.encoders.noise_sigma)?;
-        set(&mut t, "resolution", &mut robot.encoders.resolution)?;
-        t.finish()?;
-    }
-    if let Some(mut t) = root.opt_table("drive")? {
-        let d = &mut robot.drive;
-        set(&mut t, "max_velocity", &mut d.max_velocity)?;
-        set(&mut t, "max_acceleration", &mut d.max_acceleration)?;
-        set(&mut t, "max_jerk", &mut d.max_jerk)?;
-        set(&mut t, "control_rate_hz", &mut d.control_rate_hz)?;
-        set(&mut t, "clamp_swap_s", &mut d.clamp_swap_s)?;
-        set(&mut t, "tracking_sigma", &mut d.tracking_sigma)?;
-        t.finish()?;
-    }
-    if let Some(mut t) = root.opt_table("mechanics")? {
-        let m = &mut robot.mechanics;
-        if let Some(a) = t.opt_array::<2>("ring_kg")? {
-            m.ring_kg = a;
-        }
-        set(&mut t, "leg_kg", &mut m.leg_kg)?;
-        set(&mut t, "leg_com_fraction", &mut m.leg_com_fraction)?;
-        set(&mut t, "payload_kg", &mut m.payload_kg)?;
-        if let Some(r) = t.opt_int("payload_ring", 1, 2)? {
-            m.payload_ring = if r == 1 { Ring::One } else { Ring::Two };
-        }
-        if let Some(a) = t.opt_array::<3>("payload_offset")? {
-            m.payload_offset = a;
-        }
-        set(&mut t, "clamp_friction", &mut m.clamp_friction)?;
-        set(&mut t, "clamp_stiffness", &mut m.clamp_stiffness)?;
-        set(&mut t, "leg_stiffness", &mut m.leg_stiffness)?;
-        t.finish()?;
-    }
-    let mut config = ClimbConfig::default();
-    if let Some(seed) = seed {
-        config.seed = seed;
-    }
-    if let Some(mut t) = root.opt_table("climb")? {
-        read_climb(&mut t, &mut config)?;
-        t.finish()?;
-    }
+    let structure = structure_table(&mut root)?;
+    let robot = robot(&mut root)?;
+    let config = config(&mut root, seed)?;
     root.finish()?;
     robot.validate().map_err(|e| library_error(doc, e))?;
     config.validate().map_err(|e| library_error(doc, e))?;
@@ -165,19 +86,123 @@ pub(crate) fn read(doc: &Doc, default_name: &str) -> Result<ClimbScenario> {
     Ok(s)
 }
 
-fn text_key(root: &mut Section<'_>, key: &'static str) -> Result<Option<String>> {
-    match root.opt_str(key)? {
-        None => Ok(None),
-        Some((v, line)) if v.chars().count() > MAX_NAME_CHARS => Err(root.doc().error(
-            line,
-            format!(
-                "{key} = {} is {} characters long, at most {MAX_NAME_CHARS}",
-                quote(v),
-                v.chars().count()
-            ),
-        )),
-        Some((v, _)) => Ok(Some(v.to_string())),
+/// `[structure]`: the keys of a structure file.
+fn structure_table(root: &mut Section<'_>) -> Result<Structure> {
+    let mut t = root.table("structure")?;
+    let s = crate::structure::read(&mut t)?;
+    t.finish()?;
+    Ok(s)
+}
+
+/// Reads the optional table `key` of `root` with `f` and finishes it.
+fn overrides<'d>(
+    root: &mut Section<'d>,
+    key: &'static str,
+    f: impl FnOnce(&mut Section<'d>) -> Result<()>,
+) -> Result<()> {
+    if let Some(mut t) = root.opt_table(key)? {
+        f(&mut t)?;
+        t.finish()?;
     }
+    Ok(())
+}
+
+/// The built-in robot, its geometry replaced by `[robot]`'s and its values by those of
+/// `[ring]`, `[joint_limits]`, `[sensors]`, `[encoders]`, `[drive]` and `[mechanics]`.
+fn robot(root: &mut Section<'_>) -> Result<Robot> {
+    let mut robot = Robot::builtin();
+    if let Some(mut r) = root.opt_table("robot")? {
+        robot.geometry = crate::geometry_keys::read(&mut r)?;
+        r.finish()?;
+    }
+    overrides(root, "ring", |t| ring(t, &mut robot))?;
+    overrides(root, "joint_limits", |t| joint_limits(t, &mut robot))?;
+    overrides(root, "sensors", |t| sensors(t, &mut robot))?;
+    overrides(root, "encoders", |t| encoders(t, &mut robot))?;
+    overrides(root, "drive", |t| drive(t, &mut robot))?;
+    overrides(root, "mechanics", |t| mechanics(t, &mut robot))?;
+    Ok(robot)
+}
+
+/// `[ring]`.
+fn ring(t: &mut Section<'_>, robot: &mut Robot) -> Result<()> {
+    set(t, "inner_radius", &mut robot.ring.inner_radius)?;
+    set(t, "thickness", &mut robot.ring.thickness)?;
+    set(t, "clamp_min_radius", &mut robot.ring.clamp_min_radius)?;
+    set(t, "leg_radius", &mut robot.leg_radius)
+}
+
+/// `[joint_limits]`.
+fn joint_limits(t: &mut Section<'_>, robot: &mut Robot) -> Result<()> {
+    set(t, "universal_deg", &mut robot.joints.universal_deg)?;
+    set(t, "spherical_deg", &mut robot.joints.spherical_deg)
+}
+
+/// `[sensors]`: the range finders.
+fn sensors(t: &mut Section<'_>, robot: &mut Robot) -> Result<()> {
+    let r = &mut robot.rangers;
+    set(t, "mount_radius", &mut r.mount_radius)?;
+    if let Some(a) = t.opt_array::<3>("azimuths_deg")? {
+        r.azimuths_deg = a;
+    }
+    set(t, "noise_sigma", &mut r.noise_sigma)?;
+    set(t, "resolution", &mut r.resolution)?;
+    set(t, "min_range", &mut r.min_range)?;
+    set(t, "max_range", &mut r.max_range)?;
+    set(t, "beam_half_angle_deg", &mut r.beam_half_angle_deg)?;
+    set(t, "lost_echo_probability", &mut r.lost_echo_probability)?;
+    if let Some(g) = t.opt_bool("ground")? {
+        r.ground = g;
+    }
+    set(t, "ground_max_range", &mut r.ground_max_range)
+}
+
+/// `[encoders]`.
+fn encoders(t: &mut Section<'_>, robot: &mut Robot) -> Result<()> {
+    set(t, "noise_sigma", &mut robot.encoders.noise_sigma)?;
+    set(t, "resolution", &mut robot.encoders.resolution)
+}
+
+/// `[drive]`.
+fn drive(t: &mut Section<'_>, robot: &mut Robot) -> Result<()> {
+    let d = &mut robot.drive;
+    set(t, "max_velocity", &mut d.max_velocity)?;
+    set(t, "max_acceleration", &mut d.max_acceleration)?;
+    set(t, "max_jerk", &mut d.max_jerk)?;
+    set(t, "control_rate_hz", &mut d.control_rate_hz)?;
+    set(t, "clamp_swap_s", &mut d.clamp_swap_s)?;
+    set(t, "tracking_sigma", &mut d.tracking_sigma)
+}
+
+/// `[mechanics]`.
+fn mechanics(t: &mut Section<'_>, robot: &mut Robot) -> Result<()> {
+    let m = &mut robot.mechanics;
+    if let Some(a) = t.opt_array::<2>("ring_kg")? {
+        m.ring_kg = a;
+    }
+    set(t, "leg_kg", &mut m.leg_kg)?;
+    set(t, "leg_com_fraction", &mut m.leg_com_fraction)?;
+    set(t, "payload_kg", &mut m.payload_kg)?;
+    if let Some(r) = t.opt_int("payload_ring", 1, 2)? {
+        m.payload_ring = if r == 1 { Ring::One } else { Ring::Two };
+    }
+    if let Some(a) = t.opt_array::<3>("payload_offset")? {
+        m.payload_offset = a;
+    }
+    set(t, "clamp_friction", &mut m.clamp_friction)?;
+    set(t, "clamp_stiffness", &mut m.clamp_stiffness)?;
+    set(t, "leg_stiffness", &mut m.leg_stiffness)
+}
+
+/// The default climb, its seed replaced by the top-level `seed` and its values by
+/// `[climb]`'s.
+fn config(root: &mut Section<'_>, seed: Option<u64>) -> Result<ClimbConfig> {
+    let mut config = ClimbConfig::default();
+    if let Some(seed) = seed {
+        config.seed = seed;
+    }
+    overrides(root, "climb", |t| read_climb(t, &mut config))?;
+    Ok(config)
 }
 
 fn set(t: &mut Section<'_>, key: &'static str, target: &mut f64) -> Result<()> {

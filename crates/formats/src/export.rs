@@ -15,8 +15,8 @@
 //! ```
 
 use crate::error::Result;
-use crate::reader::Doc;
-use crate::suspension::{located, read_sections};
+use crate::reader::{range_message, Doc};
+use crate::suspension::{located, read_sections, Sections};
 use crate::text::read_text_capped;
 use crate::FormatError;
 use nalgebra::{Matrix3, Rotation3, Vector3};
@@ -61,77 +61,21 @@ fn default_error(origin: &str, line: Option<usize>, e: MjcfError) -> FormatError
     )
 }
 
+/// Reads the model of a scenario file, stage by stage in the order of the checks: the
+/// sections (each present one checked as `stewart suspension` checks it), a full scenario
+/// checked whole, the legs' bodies, then the model from the bodies and gravity.
 pub(crate) fn read(doc: &Doc) -> Result<Model> {
     let s = read_sections(doc)?;
-    let origin = doc.origin();
     let geometry = s.geometry.clone();
     if s.is_complete() {
-        let scenario = s.clone().complete(doc)?;
-        scenario.validate().map_err(|e| located(doc, e))?;
-        scenario
-            .check_run_size(scenario.simulation.duration_s)
-            .map_err(|e| located(doc, e))?;
+        check_whole(&s, doc)?;
     }
     let defaults = MassModel::default_for(&geometry);
-    let given_platform = s.platform.is_some();
-    let platform = s
-        .platform
-        .as_ref()
-        .map(|p| RigidInertia {
-            mass: p.mass,
-            com: Vector3::from(p.com),
-            inertia: Matrix3::from_diagonal(&Vector3::from(p.inertia)),
-        })
-        .unwrap_or(defaults.platform);
-    let given_legs = s.legs.is_some();
-    let (cylinder, rod) = match &s.legs {
-        None => (defaults.cylinder, defaults.rod),
-        Some(l) if l.massless => {
-            return Err(doc.error(
-                s.legs_massless_line,
-                "legs.massless = true: a MuJoCo model needs the leg bodies' masses \
-                 (set massless = false)",
-            ))
-        }
-        Some(l) => (
-            LegBody {
-                mass: l.cylinder_mass,
-                com_distance: l.cylinder_com,
-                transverse: l.cylinder_inertia[0],
-                axial: l.cylinder_inertia[1],
-            },
-            LegBody {
-                mass: l.rod_mass,
-                com_distance: l.rod_com,
-                transverse: l.rod_inertia[0],
-                axial: l.rod_inertia[1],
-            },
-        ),
-    };
+    let platform = platform_body(&s).unwrap_or(defaults.platform);
+    let (cylinder, rod) = leg_bodies(&s, doc)?.unwrap_or((defaults.cylinder, defaults.rod));
     // Ring 1's frame in the car frame; the car's axes are the world's at the design pose.
-    let (mount_position, mount_rotation) = match &s.mount {
-        None => (Vector3::zeros(), Rotation3::identity()),
-        Some(m) => {
-            let [r, p, y] = m.rpy_deg.map(f64::to_radians);
-            (
-                Vector3::from(m.position),
-                Rotation3::from_euler_angles(r, p, y),
-            )
-        }
-    };
-    let given_car = s.car.is_some();
-    let base = match &s.car {
-        None => defaults.base,
-        Some(c) => {
-            let to_ring1 = mount_rotation.inverse();
-            let j = Matrix3::from_diagonal(&Vector3::from(c.inertia));
-            RigidInertia {
-                mass: c.mass,
-                com: to_ring1 * (-mount_position),
-                inertia: to_ring1.matrix() * j * mount_rotation.matrix(),
-            }
-        }
-    };
+    let (mount_position, mount_rotation) = mount_frame(&s);
+    let base = car_body(&s, mount_position, mount_rotation).unwrap_or(defaults.base);
     let g = s
         .environment
         .as_ref()
@@ -144,33 +88,109 @@ pub(crate) fn read(doc: &Doc) -> Result<Model> {
         cylinder,
         rod,
     };
-    Model::new(geometry, masses, gravity, Base::Fixed).map_err(|e| {
-        // The model's names (`base.*`, `platform.*`, `legs.cylinder_*`) are the file's
-        // when the section was given; otherwise the body came from the defaults.
-        let field = match &e {
-            MjcfError::Invalid { field, .. } => field.clone(),
-            _ => String::new(),
-        };
-        let (given, file_field) = if let Some(rest) = field.strip_prefix("base.") {
-            (given_car, format!("car.{rest}"))
-        } else if field.starts_with("platform.") {
-            (given_platform, field.clone())
-        } else if field.starts_with("legs.") {
-            (given_legs, field.clone())
-        } else {
-            (true, field.clone())
-        };
-        if !given {
-            return default_error(origin, None, e);
-        }
-        let message = match e {
-            MjcfError::Invalid { value, why, .. } => {
-                crate::reader::range_message(&file_field, value, &why)
-            }
-            other => other.to_string(),
-        };
-        doc.error(doc.line_of_field(&file_field), message)
+    Model::new(geometry, masses, gravity, Base::Fixed).map_err(|e| model_error(&s, doc, e))
+}
+
+/// A full scenario is checked as `stewart suspension` checks it.
+fn check_whole(s: &Sections, doc: &Doc) -> Result<()> {
+    let scenario = s.clone().complete(doc)?;
+    scenario.validate().map_err(|e| located(doc, e))?;
+    scenario
+        .check_run_size(scenario.simulation.duration_s)
+        .map_err(|e| located(doc, e))
+}
+
+/// Ring 2 from `[platform]`, if given.
+fn platform_body(s: &Sections) -> Option<RigidInertia> {
+    s.platform.as_ref().map(|p| RigidInertia {
+        mass: p.mass,
+        com: Vector3::from(p.com),
+        inertia: Matrix3::from_diagonal(&Vector3::from(p.inertia)),
     })
+}
+
+/// The cylinder and the rod from `[legs]`, if given; massless legs are refused.
+fn leg_bodies(s: &Sections, doc: &Doc) -> Result<Option<(LegBody, LegBody)>> {
+    match &s.legs {
+        None => Ok(None),
+        Some(l) if l.massless => Err(doc.error(
+            s.legs_massless_line,
+            "legs.massless = true: a MuJoCo model needs the leg bodies' masses \
+             (set massless = false)",
+        )),
+        Some(l) => Ok(Some((
+            LegBody {
+                mass: l.cylinder_mass,
+                com_distance: l.cylinder_com,
+                transverse: l.cylinder_inertia[0],
+                axial: l.cylinder_inertia[1],
+            },
+            LegBody {
+                mass: l.rod_mass,
+                com_distance: l.rod_com,
+                transverse: l.rod_inertia[0],
+                axial: l.rod_inertia[1],
+            },
+        ))),
+    }
+}
+
+/// Ring 1's frame in the car frame from `[mount]`: its position and rotation.
+fn mount_frame(s: &Sections) -> (Vector3<f64>, Rotation3<f64>) {
+    match &s.mount {
+        None => (Vector3::zeros(), Rotation3::identity()),
+        Some(m) => {
+            let [r, p, y] = m.rpy_deg.map(f64::to_radians);
+            (
+                Vector3::from(m.position),
+                Rotation3::from_euler_angles(r, p, y),
+            )
+        }
+    }
+}
+
+/// Ring 1 with the car bolted to it, from `[car]` placed by the mount, if given.
+fn car_body(
+    s: &Sections,
+    mount_position: Vector3<f64>,
+    mount_rotation: Rotation3<f64>,
+) -> Option<RigidInertia> {
+    s.car.as_ref().map(|c| {
+        let to_ring1 = mount_rotation.inverse();
+        let j = Matrix3::from_diagonal(&Vector3::from(c.inertia));
+        RigidInertia {
+            mass: c.mass,
+            com: to_ring1 * (-mount_position),
+            inertia: to_ring1.matrix() * j * mount_rotation.matrix(),
+        }
+    })
+}
+
+/// A model MuJoCo would refuse, named as the file writes it.
+fn model_error(s: &Sections, doc: &Doc, e: MjcfError) -> FormatError {
+    // The model's names (`base.*`, `platform.*`, `legs.cylinder_*`) are the file's
+    // when the section was given; otherwise the body came from the defaults.
+    let field = match &e {
+        MjcfError::Invalid { field, .. } => field.clone(),
+        _ => String::new(),
+    };
+    let (given, file_field) = if let Some(rest) = field.strip_prefix("base.") {
+        (s.car.is_some(), format!("car.{rest}"))
+    } else if field.starts_with("platform.") {
+        (s.platform.is_some(), field.clone())
+    } else if field.starts_with("legs.") {
+        (s.legs.is_some(), field.clone())
+    } else {
+        (true, field.clone())
+    };
+    if !given {
+        return default_error(doc.origin(), None, e);
+    }
+    let message = match e {
+        MjcfError::Invalid { value, why, .. } => range_message(&file_field, value, &why),
+        other => other.to_string(),
+    };
+    doc.error(doc.line_of_field(&file_field), message)
 }
 
 /// The model of a `--scenario` argument by the rule of [`crate::builtin`] (suspension
@@ -237,7 +257,8 @@ mod tests {
             .replace("platform_radius = 0.4", "platform_radius = 5e-4");
         let e = parse(&tiny, "t.toml").unwrap_err().to_string();
         assert!(e.contains("the default masses of this robot"), "{e}");
-        let g = crate::geometry::parse(&tiny.replace("robot.", ""), "g.toml").unwrap();
+        let bare = Doc::parse(&tiny.replace("robot.", ""), "g.toml").unwrap();
+        let g = crate::geometry_keys::read_top_level(&bare).unwrap();
         let e = from_geometry(g, "g.toml").unwrap_err().to_string();
         assert!(e.starts_with("g.toml: the default masses"), "{e}");
     }

@@ -2,16 +2,29 @@
 //! validated in one place, so that a file means the same thing to every front end (the
 //! command line, the Python package, the on-line controller).
 //!
-//! * [`text`]: reading input with a size cap that stops as soon as it is passed, and
-//!   quoting input in messages without echoing unbounded text.
-//! * [`geometry`]: geometry files (`[joints]` or `[rings]`, `[actuators]`).
-//! * [`structure`]: structure files and a climbing scenario's `[structure]`.
-//! * [`climb`]: climbing scenarios.
-//! * [`suspension`]: suspension scenarios.
-//! * [`export`]: the MuJoCo model of a suspension scenario.
-//! * [`builtin`]: the built-in scenarios and the `--scenario` rule.
-//! * [`batch`]: the tables of `stewart fk --batch`, rows of leg lengths as CSV text or
-//!   `.npy` arrays in, poses out.
+//! The modules are in three layers, and a module uses only modules below it (none is used
+//! in return by a module it uses):
+//!
+//! 1. **The shared layer**, which knows no file kind:
+//!    * [`text`]: reading input with a size cap that stops as soon as it is passed, and
+//!      quoting input in messages without echoing unbounded text.
+//!    * [`error`]: the one error type, [`FormatError`], naming the file and the line.
+//!    * `reader`: the TOML reader, table by table and key by key, that keeps the line of
+//!      every field read ([`Lines`]) and refuses the keys it was not asked for.
+//!    * `names`: the `name` and `description` keys of the scenarios and their bound.
+//!    * [`builtin`]: the built-in scenarios and the `--scenario` rule.
+//! 2. **One reader per file kind**, over the shared layer:
+//!    * `geometry_keys`: the geometry keys (`[joints]` or `[rings]`, `[actuators]`) of a
+//!      geometry file or of a scenario's `[robot]`.
+//!    * [`structure`]: structure files and a climbing scenario's `[structure]`.
+//!    * [`climb`]: climbing scenarios (with `geometry_keys` and [`structure`]).
+//!    * [`suspension`]: suspension scenarios, one stage per table (with `geometry_keys`).
+//!    * [`export`]: the MuJoCo model of a suspension scenario (with the sections
+//!      [`suspension`] reads).
+//!    * [`batch`]: the tables of `stewart fk --batch`, rows of leg lengths as CSV text or
+//!      `.npy` arrays in, poses out.
+//! 3. **Across kinds**, on top: [`geometry`], the geometry of a geometry file or of any
+//!    scenario, whose other tables the reader of its kind reads and checks.
 //!
 //! Every table and key of every file is known or refused with its line and the names the
 //! table knows; every message names the file, the line, the field as written and its
@@ -34,6 +47,8 @@ pub mod climb;
 pub mod error;
 pub mod export;
 pub mod geometry;
+mod geometry_keys;
+mod names;
 mod reader;
 pub mod structure;
 pub mod suspension;
