@@ -4,6 +4,7 @@
 use crate::error::{CliError, CliResult};
 use crate::files;
 use std::path::Path;
+use stewart_kinematics::param::Param;
 use stewart_kinematics::{builtin_cpr, Geometry, MAX_SIZE};
 
 /// The geometry of `--geometry`, or the built-in climbing robot when it is left out.
@@ -58,23 +59,36 @@ pub fn parse_numbers<const N: usize>(text: &str, option: &str, what: &str) -> Cl
 /// batch row's guess columns.
 pub fn parse_pose(text: &str, option: &str) -> CliResult<[f64; 6]> {
     use stewart_kinematics::param::geometry::{ANGLE_DEG, POSITION};
-    let v = parse_numbers::<6>(text, option, "x,y,z,roll,pitch,yaw")?;
-    for (k, name) in ["x", "y", "z", "roll", "pitch", "yaw"].iter().enumerate() {
-        let p = if k < 3 { POSITION } else { ANGLE_DEG };
-        p.check_as(&format!("{option}: {name}"), v[k])
-            .map_err(|e| CliError::input(e.to_string()))?;
-    }
-    Ok(v)
+    let names = ["x", "y", "z", "roll", "pitch", "yaw"];
+    parse_declared(text, option, names, |k| {
+        if k < 3 {
+            POSITION
+        } else {
+            ANGLE_DEG
+        }
+    })
 }
 
 /// Parses `l1,...,l6`, each a leg length within its declared range
 /// (`stewart_kinematics::param::geometry::LENGTH`): the same range as a batch row's.
 pub fn parse_lengths(text: &str, option: &str) -> CliResult<[f64; 6]> {
     use stewart_kinematics::param::geometry::LENGTH;
-    let v = parse_numbers::<6>(text, option, "l1,...,l6")?;
-    for (k, l) in v.iter().enumerate() {
-        LENGTH
-            .check_as(&format!("{option}: l{}", k + 1), *l)
+    let names = ["l1", "l2", "l3", "l4", "l5", "l6"];
+    parse_declared(text, option, names, |_| LENGTH)
+}
+
+/// Parses `N` comma-separated numbers named `names`, item `k` within the declared range
+/// `param(k)`; a value outside is named `{option}: {name}` with the range.
+pub fn parse_declared<const N: usize>(
+    text: &str,
+    option: &str,
+    names: [&str; N],
+    param: impl Fn(usize) -> Param,
+) -> CliResult<[f64; N]> {
+    let v = parse_numbers::<N>(text, option, &names.join(","))?;
+    for (k, name) in names.iter().enumerate() {
+        param(k)
+            .check_as(&format!("{option}: {name}"), v[k])
             .map_err(|e| CliError::input(e.to_string()))?;
     }
     Ok(v)

@@ -3,13 +3,14 @@
 //! `--mass`).
 
 use crate::error::{CliError, CliResult};
-use crate::geometry_file::{load_geometry, parse_numbers};
+use crate::geometry_file::{load_geometry, parse_declared, parse_numbers};
 use crate::output::{self, json_string};
 use crate::workspace_cmd::{LimitArgs, LimitsOut};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::path::PathBuf;
+use stewart_kinematics::param::statics::{COM, GRAVITY, MASS, WRENCH};
 use stewart_kinematics::reach::{farthest_along, ReachOptions};
 use stewart_kinematics::statics::{gravity_wrench, leg_forces, transmission};
 use stewart_kinematics::workspace::{margins, Limit};
@@ -126,17 +127,25 @@ pub fn run(args: &IkArgs) -> CliResult {
     let wrench = args
         .wrench
         .as_deref()
-        .map(|w| parse_numbers::<6>(w, "--wrench", "fx,fy,fz,mx,my,mz"))
+        .map(|w| {
+            parse_declared(w, "--wrench", ["fx", "fy", "fz", "mx", "my", "mz"], |_| {
+                WRENCH
+            })
+        })
         .transpose()?;
     if let Some(m) = args.mass {
-        if !(m.is_finite() && m >= 0.0) {
-            return Err(CliError::input(format!(
-                "--mass = {m}: must be a finite number >= 0 (kg)"
-            )));
-        }
+        MASS.check_as("--mass", m)
+            .map_err(|e| CliError::input(e.to_string()))?;
     }
-    let com = Vector3::from(parse_numbers::<3>(&args.com, "--com", "x,y,z")?);
-    let gravity = Vector3::from(parse_numbers::<3>(&args.gravity, "--gravity", "gx,gy,gz")?);
+    let com = Vector3::from(parse_declared(&args.com, "--com", ["x", "y", "z"], |_| {
+        COM
+    })?);
+    let gravity = Vector3::from(parse_declared(
+        &args.gravity,
+        "--gravity",
+        ["gx", "gy", "gz"],
+        |_| GRAVITY,
+    )?);
 
     let angles = joint_angles(&g, &p);
     let m = margins(&g, &limits, &p);
@@ -246,6 +255,7 @@ fn text_report(g: &stewart_kinematics::Geometry, out: &IkOutput) -> String {
             let _ = writeln!(s, "no actuator limits given");
         }
     }
+    let _ = writeln!(s, "{}", out.limits.line());
     let _ = writeln!(
         s,
         "condition number (dimensionless Jacobian): {:.3}",

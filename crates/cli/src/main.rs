@@ -11,6 +11,7 @@ mod fk_cmd;
 mod geometry_file;
 mod ik_cmd;
 mod output;
+mod params_cmd;
 mod plot;
 mod progress;
 mod suspension_cmd;
@@ -47,6 +48,8 @@ enum Command {
     Workspace(workspace_cmd::WorkspaceArgs),
     /// Time the kinematics on a fixed seeded set of poses.
     Bench(bench_cmd::BenchArgs),
+    /// Every declared parameter: its unit, its range and why (docs/parameters.md).
+    Params(params_cmd::ParamsArgs),
 }
 
 /// Restores the default action of SIGPIPE, as Unix command-line tools have it: a reader
@@ -183,6 +186,7 @@ fn main() -> ExitCode {
         Command::Export(a) => export_cmd::run(&a),
         Command::Bench(a) => bench_cmd::run(&a),
         Command::Workspace(a) => workspace_cmd::run(&a),
+        Command::Params(a) => params_cmd::run(&a),
     };
     // Whatever is still buffered for standard output must reach it too.
     match result.and_then(|()| output::flush_stdout()) {

@@ -151,7 +151,8 @@ pub struct DirLock {
     _dir: fs::File,
 }
 
-/// Creates the output directory `dir`, when a run has one, (and its parents), takes an exclusive lock on it
+/// Creates the output directory `dir`, when a run has one, (and its parents; `dir` itself
+/// may not be a symbolic link, as no output file may), takes an exclusive lock on it
 /// (another run writing the same directory is refused with exit code 74), and removes the
 /// files of an earlier run (`names`) so that a failing run cannot leave an old,
 /// complete-looking summary behind.
@@ -159,7 +160,17 @@ pub fn prepare_dir(dir: Option<&Path>, names: &[&str]) -> CliResult<Option<DirLo
     let Some(dir) = dir else {
         return Ok(None);
     };
-    match fs::metadata(dir) {
+    match fs::symlink_metadata(dir) {
+        // As for files: never through a link, whatever it points to.
+        Ok(m) if m.file_type().is_symlink() => {
+            let target = fs::read_link(dir)
+                .map(|t| format!(" (to {})", t.display()))
+                .unwrap_or_default();
+            return Err(CliError::input(format!(
+                "--out {}: is a symbolic link{target}; give the directory itself",
+                dir.display()
+            )));
+        }
         Ok(m) if !m.is_dir() => {
             return Err(CliError::input(format!(
                 "--out {}: exists and is not a directory",

@@ -89,6 +89,29 @@ impl LimitsOut {
             max_condition: l.max_condition.is_finite().then_some(l.max_condition),
         }
     }
+
+    /// The limits as one line of a report: `limits: stroke [0.45, 0.85] m, joints at most
+    /// 40 deg, legs 0.025 m in radius, condition at most 1000`.
+    pub fn line(&self) -> String {
+        use stewart_kinematics::fmt::number;
+        let stroke = match self.stroke_m {
+            Some([a, b]) => format!("stroke [{}, {}] m", number(a), number(b)),
+            None => "no stroke".into(),
+        };
+        let joints = match self.max_joint_angle_deg {
+            Some(a) => format!("joints at most {} deg", number((a * 1e9).round() / 1e9)),
+            None => "joint angles unchecked".into(),
+        };
+        let legs = match self.leg_radius_m {
+            Some(r) => format!("legs {} m in radius", number(r)),
+            None => "leg interference unchecked".into(),
+        };
+        let cond = match self.max_condition {
+            Some(c) => format!("condition at most {}", number(c)),
+            None => "condition unchecked".into(),
+        };
+        format!("limits: {stroke}, {joints}, {legs}, {cond}")
+    }
 }
 
 /// Arguments of `stewart workspace`.
@@ -377,6 +400,7 @@ fn text_report(o: &WorkspaceOut) -> String {
         "constant-orientation workspace at roll {} pitch {} yaw {} deg",
         r[0], r[1], r[2]
     );
+    let _ = writeln!(s, "{}", o.limits.line());
     let _ = writeln!(
         s,
         "volume: {:.6e} m^3 (estimated error {:.1e} m^3); boundary mesh {:.6e} m^3, {} triangles",

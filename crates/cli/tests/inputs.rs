@@ -326,7 +326,7 @@ fn the_field_blamed_is_the_one_written() {
     let e = suspension_error(
         &edit(FAST, "rate_hz = 200.0", "rate_hz = 1e-300"),
         &[],
-        "control.rate_hz = 1e-300 must be at least 1",
+        "control.rate_hz = 1e-300 must be a finite number in [1, 100000] Hz",
     );
     assert!(!e.contains("sensor.rate_hz") && e.len() < 200, "{e}");
     climb_error(
@@ -337,14 +337,14 @@ fn the_field_blamed_is_the_one_written() {
     assert!(!e.contains("base.mass"), "{e}");
     let e = ik_geometry_error(
         &edit(RINGS, "base_radius = 0.5", "base_radius = 1e-300"),
-        "line 2: rings.base_radius = 1e-300 must be a finite number in [0.0001, 1000000] m",
+        "line 2: rings.base_radius = 1e-300 must be a finite number in [0.0001, 1e6] m",
     );
     assert!(!e.contains("joints.base"), "{e}");
     suspension_error(
         &edit(FAST, "latency_s = 0.24", "latency_s = 1e6"),
         &[],
         &format!(
-            "line {}: sensor.latency_s = 1000000 must not exceed the run's duration (600 s)",
+            "line {}: sensor.latency_s = 1e6 must not exceed the run's duration (600 s)",
             line_of(FAST, "latency_s")
         ),
     );
@@ -371,7 +371,7 @@ fn out_of_range_input_exits_2() {
     let e = suspension_error(
         &edit(FAST, "mass = 26180.0", "mass = 1e308"),
         &[],
-        "car.mass = 1e308 must be at most 100000000",
+        "car.mass = 1e308 must be a finite number in (0, 1e8] kg",
     );
     assert!(!e.contains("NaN"), "{e}");
 }
@@ -384,12 +384,12 @@ fn export_refuses_what_suspension_refuses() {
         (
             "gravity = 9.81",
             "gravity = -9.81",
-            "environment.gravity = -9.81 must be a finite number > 0",
+            "environment.gravity = -9.81 must be a finite number in (0, 100] m/s²",
         ),
         (
             "rate_hz = 8.0",
             "rate_hz = 1e9",
-            "sensor.rate_hz = 1e9 must not exceed control.rate_hz = 200",
+            "sensor.rate_hz = 1e9 must be a finite number in (0, 100000] Hz",
         ),
         ("ea = 4.0e8", "ea = -1", "cables[0].ea = -1"),
     ] {
@@ -563,7 +563,7 @@ fn waypoints_too_close_for_a_run_are_refused() {
     suspension_error(
         &text,
         &["--duration", "1"],
-        "tracking.waypoint_s = 1e-9 must be at least 0.1",
+        "tracking.waypoint_s = 1e-9 must be a finite number in [0.1, 3600] s",
     );
 }
 
@@ -602,6 +602,6 @@ fn a_cable_without_a_span_and_a_centre_of_pressure_off_its_body_are_bad_input() 
     suspension_error(
         &text,
         &["--duration", "1"],
-        "car.center_of_pressure[2] = 100000 must be of magnitude at most 100",
+        "car.center_of_pressure[2] = 100000 must be a finite number in [-100, 100] m",
     );
 }

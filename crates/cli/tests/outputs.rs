@@ -564,3 +564,41 @@ fn outputs_get_the_mode_of_a_new_file_under_the_umask() {
         }
     }
 }
+
+#[test]
+fn a_directory_out_that_is_a_symbolic_link_is_refused_and_left_untouched() {
+    let dir = tempfile::tempdir().unwrap();
+    let real = dir.path().join("real");
+    fs::create_dir(&real).unwrap();
+    fs::write(real.join("keep.txt"), "keep me").unwrap();
+    let link = dir.path().join("results");
+    std::os::unix::fs::symlink(&real, &link).unwrap();
+    for args in [
+        &["workspace", "--columns", "4", "--out"][..],
+        &["climb", "--scenario", "pipe", "--out"][..],
+        &["suspension", "--duration", "0.5", "--out"][..],
+    ] {
+        let out = stewart().args(args).arg(&link).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("is a symbolic link"), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+    let names: Vec<_> = fs::read_dir(&real)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["keep.txt"]);
+    // The directory itself, given by its own name, is written.
+    let out = stewart()
+        .args(["workspace", "--columns", "4", "--out"])
+        .arg(&real)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -187,7 +187,7 @@ fn bad_input_is_one_clear_line_with_exit_2() {
     one_line_error(
         &["suspension", "--scenario", bad.to_str().unwrap()],
         2,
-        "wind.mean_speed = -3 must be a finite number >= 0",
+        "wind.mean_speed = -3 must be a finite number in [0, 100] m/s",
     );
     let typo = dir.path().join("typo.toml");
     fs::write(
@@ -216,12 +216,12 @@ fn runs_too_large_to_allocate_are_refused_with_exit_2() {
         (
             builtin.replace("max_frequency_hz = 2.0", "max_frequency_hz = 1e9"),
             vec![],
-            "wind.max_frequency_hz = 1e9 would need",
+            "wind.max_frequency_hz = 1e9 must be a finite number in (0, 1e6] Hz",
         ),
         (
             builtin.replace("latency_s = 0.24", "latency_s = 1e12"),
             vec![],
-            "sensor.latency_s = 1e12 must not exceed the run's duration",
+            "sensor.latency_s = 1e12 must be a finite number in [0, 1e6] s",
         ),
         (
             builtin
@@ -405,12 +405,12 @@ fn envelope_bad_lists_are_input_errors() {
     common::one_line_error(
         common::stewart().args(["suspension", "envelope", "--winds", "10,nan"]),
         2,
-        "--winds: item 2 = NaN must be in [0.5, 60] m/s",
+        "--winds: item 2 = NaN must be a finite number in [0.5, 60] m/s",
     );
     common::one_line_error(
         common::stewart().args(["suspension", "envelope", "--latencies", "-1"]),
         2,
-        "--latencies: item 1 = -1 must be in [0, 2] s",
+        "--latencies: item 1 = -1 must be a finite number in [0, 2] s",
     );
 }
 
@@ -587,4 +587,46 @@ fn a_tracked_run_reports_its_track_and_bad_tracking_is_one_clear_line() {
         2,
         "tracking: a tracked run hangs the car from its winched cables",
     );
+}
+
+#[test]
+fn a_cable_layout_found_while_building_is_named_with_its_line() {
+    // The first cable's anchor straight above its attachment: found when the cables are
+    // designed, after the reader, and still placed at the anchor's line of the file.
+    let text = stewart_formats::builtin::FAST_FEED.replacen(
+        "anchor = [212.132, 212.132, 330.0]\nattachment = [1.4489, 0.3882, 0.5]",
+        "anchor = [1.4489, 0.3882, 330.0]\nattachment = [1.4489, 0.3882, 0.5]",
+        1,
+    );
+    assert_ne!(text, stewart_formats::builtin::FAST_FEED);
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("anchor = [1.4489"))
+        .unwrap()
+        + 1;
+    let f = common::toml_file(&text);
+    for args in [
+        &["suspension", "--duration", "0.5", "--scenario"][..],
+        &[
+            "suspension",
+            "envelope",
+            "--winds",
+            "5",
+            "--latencies",
+            "0.2",
+            "--duration",
+            "0.5",
+            "--scenario",
+        ][..],
+    ] {
+        let err = common::one_line_error(
+            common::stewart().args(args).arg(f.path()),
+            2,
+            "cables[0].anchor: is straight above or below the cable's attachment",
+        );
+        assert!(
+            err.contains(&format!(": line {line}: cables[0].anchor")),
+            "{err}"
+        );
+    }
 }

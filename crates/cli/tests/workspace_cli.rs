@@ -318,3 +318,41 @@ fn the_geometry_files_joint_angle_and_leg_radius_are_used() {
     cmd.args(["workspace", "--geometry", g.path().to_str().unwrap()]);
     one_line_error(&mut cmd, 2, "line 9: actuators.max_joint_angle_deg = 200");
 }
+
+#[test]
+fn the_built_in_robot_has_one_set_of_limits_and_ik_and_workspace_print_them() {
+    // The climb's robot: 40° joints, legs of 0.025 m radius (its scenario's
+    // joint_limits and ring.leg_radius), whichever command checks it.
+    let robot = stewart_climb::Robot::builtin();
+    assert_eq!(robot.joints.universal_deg, 40.0);
+    assert_eq!(robot.joints.spherical_deg, 40.0);
+    assert_eq!(robot.leg_radius, 0.025);
+    let line = "limits: stroke [0.45, 0.85] m, joints at most 40 deg, legs 0.025 m in radius, \
+                condition at most 1000";
+    let ik = stewart()
+        .args(["ik", "--pose", "0,0,0.6,0,0,0"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&ik.stdout).contains(line));
+    let ws = stewart()
+        .args([
+            "workspace",
+            "--columns",
+            "16",
+            "--mesh-cells",
+            "4",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&ws.stdout).unwrap();
+    assert!((v["limits"]["max_joint_angle_deg"].as_f64().unwrap() - 40.0).abs() < 1e-12);
+    assert_eq!(v["limits"]["leg_radius_m"], 0.025);
+    // Within 40° joints ring 2 stays above z = 0.369 m (docs/workspace.md): the rings,
+    // 0.06 m thick, cannot touch.
+    assert!(
+        v["bounding_box"]["min"][2].as_f64().unwrap() > 0.36,
+        "{}",
+        v["bounding_box"]
+    );
+}

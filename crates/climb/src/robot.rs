@@ -146,13 +146,13 @@ impl Robot {
                 // less up to 8 mm of bark valleys: pads reaching 0.09 m leave 14 mm more.
                 clamp_min_radius: 0.09,
             },
-            leg_radius: 0.025,
+            leg_radius: stewart_kinematics::CPR_LEG_RADIUS,
             // Wide-angle joints (±40°): the envelope's climbs lean the legs by up to 36.2°
             // (1,000 random palms; 35.2° on the default palm, 23.5° at home); see
             // docs/climb.md.
             joints: JointLimits {
-                universal_deg: 40.0,
-                spherical_deg: 40.0,
+                universal_deg: stewart_kinematics::CPR_MAX_JOINT_ANGLE_DEG,
+                spherical_deg: stewart_kinematics::CPR_MAX_JOINT_ANGLE_DEG,
             },
             rangers: Rangers {
                 // Recessed 3 cm into the ring so that the thickest trunk stays outside the

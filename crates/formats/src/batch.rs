@@ -423,6 +423,14 @@ pub fn npy_preamble_len(first: &[u8]) -> Result<usize, NpyError> {
             u32::from_le_bytes([first[8], first[9], first[10], first[11]]) as usize,
             12,
         ),
+        v @ (2 | 3) => {
+            return Err(npy_error(format!(
+                "NPY format version {v}.{} needs a 4-byte header length after the version, \
+                 and the file ends after {} bytes",
+                first[7],
+                first.len()
+            )))
+        }
         v => {
             return Err(npy_error(format!(
                 "NPY format version {v}.{} is not read (1.0, 2.0 and 3.0 are)",
@@ -795,9 +803,9 @@ mod tests {
             ("0.6,0.6,0.6,0.6,0.6,0.6,0,0,0,0,0,0,0", "line 1: expected 6 columns l1..l6 (optionally followed by 6 guess columns x,y,z,roll,pitch,yaw), got 13"),
             ("0.6,0.6,,0.6,0.6,0.6", "line 1: column 3: empty cell"),
             ("0.6,0.6,nan,0.6,0.6,0.6", "line 1: column 3: \"nan\" must be a finite number"),
-            ("0.6,0.6,0.6,-0.6,0.6,0.6", "line 1: column 4: l4 = \"-0.6\" must be a finite number in (0, 1000000] m"),
-            ("1e300,0.6,0.6,0.6,0.6,0.6", "line 1: column 1: l1 = \"1e300\" must be a finite number in (0, 1000000] m"),
-            ("0.6,0.6,0.6,0.6,0.6,0.6,1e300,0,0.6,0,0,0", "line 1: column 7: x = \"1e300\" must be a finite number in [-1000000, 1000000] m"),
+            ("0.6,0.6,0.6,-0.6,0.6,0.6", "line 1: column 4: l4 = \"-0.6\" must be a finite number in (0, 1e6] m"),
+            ("1e300,0.6,0.6,0.6,0.6,0.6", "line 1: column 1: l1 = \"1e300\" must be a finite number in (0, 1e6] m"),
+            ("0.6,0.6,0.6,0.6,0.6,0.6,1e300,0,0.6,0,0,0", "line 1: column 7: x = \"1e300\" must be a finite number in [-1e6, 1e6] m"),
             ("0.6,0.6,0.6,0.6,0.6,0.6,0,0,0.6,0,0,1e7", "line 1: column 12: yaw = \"1e7\" must be a finite number in [-360, 360] deg"),
             ("0.6,0.6,0.6,0.6,0.6,0.6,0,0,inf,0,0,0", "line 1: column 9: \"inf\" must be a finite number"),
         ] {
@@ -915,6 +923,16 @@ mod tests {
             .unwrap_err()
             .0
             .contains("version 4.0"));
+        // A version 2.0 file cut after 10 bytes: its header length is missing, not its
+        // version unknown.
+        let cut = npy_preamble_len(b"\x93NUMPY\x02\x00\x10\x00")
+            .unwrap_err()
+            .0;
+        assert!(
+            cut.contains("needs a 4-byte header length") && cut.contains("after 10 bytes"),
+            "{cut}"
+        );
+        assert!(!cut.contains("is not read"), "{cut}");
     }
 
     #[test]
@@ -926,7 +944,7 @@ mod tests {
         let e = npy_row(&bytes).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "column 5: l5 = 0 must be a finite number in (0, 1000000] m"
+            "column 5: l5 = 0 must be a finite number in (0, 1e6] m"
         );
         let ok: Vec<u8> = [0.6f64; 12].iter().flat_map(|x| x.to_le_bytes()).collect();
         assert_eq!(npy_row(&ok).unwrap().guess, Some([0.6; 6]));

@@ -122,7 +122,7 @@ mod tests {
         let e = err(&RINGS.replace("base_radius = 0.5", "base_radius = 1e-300"));
         assert_eq!(
             e,
-            "g.toml: line 2: rings.base_radius = 1e-300 must be a finite number in [0.0001, 1000000] m"
+            "g.toml: line 2: rings.base_radius = 1e-300 must be a finite number in [0.0001, 1e6] m"
         );
         let e = err(&RINGS.replace("base_half_angle_deg = 10", "base_half_angle_deg = 1e-300"));
         assert!(

@@ -1,6 +1,6 @@
 //! The built-in climbing parallel robot (CPR).
 
-use crate::{Geometry, HexRings, LegLimits};
+use crate::{DesignLimits, Geometry, HexRings, LegLimits};
 
 /// Joint layout of the built-in climbing robot: two equal hexagonal rings.
 ///
@@ -26,12 +26,22 @@ pub const CPR_MIN_LENGTH: f64 = 0.45;
 /// Longest actuator length of the built-in climbing robot, m.
 pub const CPR_MAX_LENGTH: f64 = 0.85;
 
+/// Largest joint angle of the built-in climbing robot from its ring's normal, degrees: the
+/// cone of its universal and spherical joints (the climbing scenarios' `joint_limits`).
+pub const CPR_MAX_JOINT_ANGLE_DEG: f64 = 40.0;
+/// Radius of the built-in climbing robot's actuator bodies, m (the climbing scenarios'
+/// `ring.leg_radius`): the leg–leg interference check.
+pub const CPR_LEG_RADIUS: f64 = 0.025;
+
 /// The built-in climbing robot: the geometry `stewart` uses when no `--geometry` is given,
-/// and the robot of the built-in climbing scenarios.
+/// and the robot of the built-in climbing scenarios, with its design limits (40° joints,
+/// legs of 0.025 m radius), so that every command checks the robot the climb uses.
 ///
 /// ```
 /// let g = stewart_kinematics::builtin_cpr();
 /// assert_eq!(g.limits().unwrap().max, 0.85);
+/// assert_eq!(g.design_limits().max_joint_angle, Some(40f64.to_radians()));
+/// assert_eq!(g.design_limits().leg_radius, Some(0.025));
 /// ```
 pub fn builtin_cpr() -> Geometry {
     Geometry::hexagonal(
@@ -41,5 +51,11 @@ pub fn builtin_cpr() -> Geometry {
             max: CPR_MAX_LENGTH,
         }),
     )
+    .and_then(|g| {
+        g.with_design_limits(DesignLimits {
+            max_joint_angle: Some(CPR_MAX_JOINT_ANGLE_DEG.to_radians()),
+            leg_radius: Some(CPR_LEG_RADIUS),
+        })
+    })
     .expect("the built-in robot's constants are valid")
 }

@@ -45,7 +45,7 @@ pub mod sample;
 pub mod statics;
 pub mod workspace;
 
-pub use builtin::builtin_cpr;
+pub use builtin::{builtin_cpr, CPR_LEG_RADIUS, CPR_MAX_JOINT_ANGLE_DEG};
 pub use geometry::{DesignLimits, Geometry, GeometryError, HexRings, LegLimits, MAX_SIZE};
 pub use ik::{joint_angles, leg_lengths, leg_vectors, within_limits, JointAngles};
 pub use jacobian::{

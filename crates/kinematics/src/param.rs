@@ -237,6 +237,49 @@ pub mod geometry {
     }
 }
 
+/// The declared parameters of a statics query (`ik --wrench`, `--mass`, `--com`,
+/// `--gravity`): the load a platform carries.
+pub mod statics {
+    use super::Param;
+    use crate::geometry::MAX_SIZE;
+
+    /// A component of an applied wrench `fx, fy, fz` (N) or `mx, my, mz` (N·m).
+    pub const WRENCH: Param = Param::closed(
+        "wrench",
+        "N or N·m",
+        -MAX_SIZE,
+        MAX_SIZE,
+        "a meganewton or a meganewton-metre: beyond any hexapod's legs",
+    );
+    /// A payload's mass (`--mass`).
+    pub const MASS: Param = Param::closed(
+        "mass",
+        "kg",
+        0.0,
+        1e6,
+        "a thousand tonnes: beyond any hexapod's payload",
+    );
+    /// A coordinate of the payload's centre of mass in ring 2's frame (`--com`).
+    pub const COM: Param = Param::closed(
+        "com",
+        "m",
+        -MAX_SIZE,
+        MAX_SIZE,
+        "the geometry's own size bound",
+    );
+    /// A component of the gravity vector (`--gravity`).
+    pub const GRAVITY: Param = Param::closed(
+        "gravity",
+        "m/s²",
+        -100.0,
+        100.0,
+        "ten times the Earth's: a test rig's centrifuge at most",
+    );
+
+    /// Every declared parameter of this module.
+    pub const ALL: &[Param] = &[WRENCH, MASS, COM, GRAVITY];
+}
+
 /// Conditions that a set of inertia values must meet together to be a rigid body's,
 /// checked by every reader of a body (the suspension's scenario, the MJCF export).
 pub mod body {

@@ -175,9 +175,13 @@ mod tests {
         // l² = z² + 2 r² (1 − cos Δ) reaches max_length on the odd legs at
         // Δmax = acos(1 − (l_max² − z²) / (2 r²)) and min_length on the even ones at Δmin:
         // σ = min(Δmax − 30°, 30° − Δmin). The slerp from R = I to Rz(90°) is Rz(90° s).
+        // The stroke alone: the closed form knows nothing of the joints' cones or the legs'
+        // bodies (with the built-in robot's 40° joints the twist stops earlier).
         let g = builtin_cpr();
         let limits = Limits {
             max_condition: f64::INFINITY,
+            max_joint_angle: None,
+            leg_radius: None,
             ..Limits::for_geometry(&g)
         };
         let home = g.home_pose();

@@ -471,12 +471,9 @@ pub fn suspension<'py>(
     let mut file = suspension_file(kind, value, origin)?;
     let origin = file.lines.origin().to_string();
     if let Some(d) = duration {
-        if !(d.is_finite() && d > 0.0 && d <= 1e6) {
-            return Err(Fail::input(format!(
-                "duration = {d} must be a number of seconds in (0, 1e6]"
-            ))
-            .into());
-        }
+        stewart_suspension::params::DURATION
+            .check_as("duration", d)
+            .map_err(|e| Fail::input(e.to_string()))?;
         file.set_duration(d, "duration").map_err(Fail::from)?;
         file.scenario.simulation.duration_s = d;
     }

@@ -112,7 +112,7 @@ def test_suspension_equals_the_binary(binary: Bin, tmp_path) -> None:
     with pytest.raises(stewart.InputError) as e:
         stewart.suspension(controller="magic")
     assert str(e.value) == r.stderr.strip().removeprefix("error: ").replace("--controller", "controller")
-    with pytest.raises(stewart.InputError, match=r"duration = -1 must be a number of seconds"):
+    with pytest.raises(stewart.InputError, match=r"duration = -1 must be a finite number in \(0, 1e6\] s"):
         stewart.suspension(duration=-1)
 
 

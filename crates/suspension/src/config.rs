@@ -1,13 +1,15 @@
 //! Scenario parameters, section by section, as a scenario file spells them (SI units,
-//! angles in degrees where the name ends in `_deg`). Each section validates itself and
-//! names the offending field (`wind.mean_speed = -3 must be a finite number >= 0`).
+//! angles in degrees where the name ends in `_deg`). Each section validates itself through
+//! the declared ranges of [`crate::params`] and names the offending field
+//! (`wind.mean_speed = -3 must be a finite number in [0, 100] m/s`).
 
 use crate::cable::CableKind;
-use crate::error::{finite, finite3, invalid, non_negative, positive, SuspensionError};
+use crate::error::{invalid, SuspensionError};
+use crate::params as p;
 use crate::wind::Spectrum;
 use serde::{Deserialize, Serialize};
 use stewart_kinematics::fmt::number;
-use stewart_kinematics::param::body;
+use stewart_kinematics::param::{body, Param};
 use stewart_kinematics::Geometry;
 
 /// `[environment]`: gravity, air, structural damping.
@@ -190,12 +192,7 @@ impl CableDynamicsSpec {
                 &format!("must be a whole number from 2 to {CHAIN_NODES}"),
             ));
         }
-        non_negative("cable_dynamics.drag_coefficient", self.drag_coefficient)?;
-        at_most(
-            "cable_dynamics.drag_coefficient",
-            self.drag_coefficient,
-            10.0,
-        )?;
+        p::CABLE_DRAG_COEFFICIENT.check(self.drag_coefficient)?;
         Ok(())
     }
 }
@@ -498,108 +495,28 @@ fn body_moments(field: &str, m: [f64; 3]) -> Result<(), SuspensionError> {
     }
 }
 
-fn positive3(field: &str, v: [f64; 3], max: f64) -> Result<(), SuspensionError> {
+/// Every entry of `v` within `param`, the entry `k` named `{field}[k]` (`car.inertia[1]`,
+/// `cables[3].anchor[2]`).
+fn each(param: &Param, field: &str, v: &[f64]) -> Result<(), SuspensionError> {
     for (k, x) in v.iter().enumerate() {
-        let f = format!("{field}[{k}]");
-        positive(&f, *x)?;
-        at_most(&f, *x, max)?;
+        param.check_as(&format!("{field}[{k}]"), *x)?;
     }
     Ok(())
 }
 
-fn non_negative3(field: &str, v: [f64; 3], max: f64) -> Result<(), SuspensionError> {
-    for (k, x) in v.iter().enumerate() {
-        let f = format!("{field}[{k}]");
-        non_negative(&f, *x)?;
-        at_most(&f, *x, max)?;
-    }
-    Ok(())
+/// Every entry of `v` within `param`, named as the param (`car.inertia[1]`).
+fn each_of(param: &Param, v: &[f64]) -> Result<(), SuspensionError> {
+    each(param, param.field, v)
 }
 
-/// Every component finite and of magnitude at most `max`.
-fn bounded3(field: &str, v: [f64; 3], max: f64) -> Result<(), SuspensionError> {
-    finite3(field, v)?;
-    for (k, x) in v.iter().enumerate() {
-        let f = format!("{field}[{k}]");
-        if x.abs() > max {
-            return Err(invalid(
-                &f,
-                *x,
-                &format!("must be of magnitude at most {}", number(max)),
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// `value <= max` (after a check that it is finite).
-fn at_most(field: &str, value: f64, max: f64) -> Result<f64, SuspensionError> {
-    if value <= max {
-        Ok(value)
-    } else {
-        Err(invalid(
-            field,
-            value,
-            &format!("must be at most {}", number(max)),
-        ))
-    }
-}
-
-/// `min <= value <= max` and finite.
-fn within(field: &str, value: f64, min: f64, max: f64) -> Result<f64, SuspensionError> {
-    finite(field, value)?;
-    if value < min {
-        return Err(invalid(
-            field,
-            value,
-            &format!("must be at least {}", number(min)),
-        ));
-    }
-    at_most(field, value, max)
-}
-
-/// The documented ranges of the scenario's physical values (docs/files.md): wide enough
-/// for any real installation, narrow enough that no product or square of them overflows.
+/// The limits of the scenario's counts and of a run's size (the ranges of its values are
+/// declared in [`crate::params`]): wide enough for any real installation, narrow enough
+/// that a run stays within what it may allocate and compute.
 pub mod limits {
-    /// Largest mass of the car, kg (100,000 t).
-    pub const CAR_MASS: f64 = 1e8;
-    /// Largest mass of the platform and of a leg body, kg.
-    pub const BODY_MASS: f64 = 1e7;
-    /// Largest principal moment of inertia, kg·m².
-    pub const INERTIA: f64 = 1e12;
-    /// Largest coordinate of an anchor, an attachment, a position, m.
-    pub const POSITION: f64 = 1e5;
-    /// Largest drag area `C_d A`, m².
-    pub const DRAG_AREA: f64 = 1e5;
-    /// Largest coordinate of a body's centre of pressure from its centre of mass, m: it
-    /// lies on the body (FAST's cabin is 13 m across; a feed platform is a few metres).
-    pub const CENTER_OF_PRESSURE: f64 = 100.0;
-    /// Largest gravity, m/s².
-    pub const GRAVITY: f64 = 100.0;
-    /// Largest air density, kg/m³.
-    pub const AIR_DENSITY: f64 = 100.0;
-    /// Largest cable stiffness `EA`, N.
-    pub const EA: f64 = 1e13;
-    /// Largest cable mass per length, kg/m.
-    pub const MASS_PER_LENGTH: f64 = 1e4;
-    /// Largest force (pretension, actuator force), N.
-    pub const FORCE: f64 = 1e10;
     /// Largest number of cables.
     pub const CABLES: usize = 64;
     /// Most interior nodes per cable of the chain model.
     pub const CHAIN_NODES: usize = 1000;
-    /// Largest cable diameter, m.
-    pub const CABLE_DIAMETER: f64 = 10.0;
-    /// Largest mean wind speed, m/s.
-    pub const WIND_SPEED: f64 = 100.0;
-    /// Largest frequency of the base motion, Hz.
-    pub const FREQUENCY_HZ: f64 = 100.0;
-    /// Range of the servo rate `control.rate_hz`, Hz.
-    pub const CONTROL_RATE_HZ: (f64, f64) = (1.0, 1e5);
-    /// Longest prediction lead `control.prediction_lead_s`, s.
-    pub const LATENCY_S: f64 = 10.0;
-    /// Largest gain or spring rate (`kp`, `end_stop_stiffness`), N/m, and damping, N·s/m.
-    pub const GAIN: f64 = 1e12;
     /// Largest `simulation.energy_every`.
     pub const ENERGY_EVERY: usize = 1_000_000_000;
     /// Most integration steps of a run (`duration · control.rate_hz`).
@@ -618,18 +535,9 @@ use limits::*;
 impl EnvironmentSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        positive("environment.gravity", self.gravity)?;
-        at_most("environment.gravity", self.gravity, GRAVITY)?;
-        non_negative("environment.air_density", self.air_density)?;
-        at_most("environment.air_density", self.air_density, AIR_DENSITY)?;
-        non_negative("environment.cable_damping_ratio", self.cable_damping_ratio)?;
-        if self.cable_damping_ratio >= 1.0 {
-            return Err(invalid(
-                "environment.cable_damping_ratio",
-                self.cable_damping_ratio,
-                "must be < 1",
-            ));
-        }
+        p::ENV_GRAVITY.check(self.gravity)?;
+        p::ENV_AIR_DENSITY.check(self.air_density)?;
+        p::ENV_CABLE_DAMPING_RATIO.check(self.cable_damping_ratio)?;
         Ok(())
     }
 }
@@ -637,17 +545,12 @@ impl EnvironmentSpec {
 impl CarSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        positive("car.mass", self.mass)?;
-        at_most("car.mass", self.mass, CAR_MASS)?;
-        positive3("car.inertia", self.inertia, INERTIA)?;
+        p::CAR_MASS.check(self.mass)?;
+        each_of(&p::CAR_INERTIA, &self.inertia)?;
         body_moments("car.inertia", self.inertia)?;
-        bounded3("car.position", self.position, POSITION)?;
-        non_negative3("car.drag_area", self.drag_area, DRAG_AREA)?;
-        bounded3(
-            "car.center_of_pressure",
-            self.center_of_pressure,
-            CENTER_OF_PRESSURE,
-        )?;
+        each_of(&p::CAR_POSITION, &self.position)?;
+        each_of(&p::CAR_DRAG_AREA, &self.drag_area)?;
+        each_of(&p::CAR_CENTER_OF_PRESSURE, &self.center_of_pressure)?;
         Ok(())
     }
 }
@@ -655,17 +558,12 @@ impl CarSpec {
 impl PlatformSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        positive("platform.mass", self.mass)?;
-        at_most("platform.mass", self.mass, BODY_MASS)?;
-        positive3("platform.inertia", self.inertia, INERTIA)?;
+        p::PLATFORM_MASS.check(self.mass)?;
+        each_of(&p::PLATFORM_INERTIA, &self.inertia)?;
         body_moments("platform.inertia", self.inertia)?;
-        bounded3("platform.com", self.com, POSITION)?;
-        non_negative3("platform.drag_area", self.drag_area, DRAG_AREA)?;
-        bounded3(
-            "platform.center_of_pressure",
-            self.center_of_pressure,
-            CENTER_OF_PRESSURE,
-        )?;
+        each_of(&p::PLATFORM_COM, &self.com)?;
+        each_of(&p::PLATFORM_DRAG_AREA, &self.drag_area)?;
+        each_of(&p::PLATFORM_CENTER_OF_PRESSURE, &self.center_of_pressure)?;
         Ok(())
     }
 }
@@ -673,8 +571,8 @@ impl PlatformSpec {
 impl MountSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        bounded3("mount.position", self.position, POSITION)?;
-        bounded3("mount.rpy_deg", self.rpy_deg, 360.0)?;
+        each_of(&p::MOUNT_POSITION, &self.position)?;
+        each_of(&p::MOUNT_RPY_DEG, &self.rpy_deg)?;
         Ok(())
     }
 }
@@ -685,20 +583,10 @@ impl LegsSpec {
         if self.massless {
             return Ok(());
         }
-        positive("legs.cylinder_mass", self.cylinder_mass)?;
-        at_most("legs.cylinder_mass", self.cylinder_mass, BODY_MASS)?;
-        positive("legs.rod_mass", self.rod_mass)?;
-        at_most("legs.rod_mass", self.rod_mass, BODY_MASS)?;
-        for (k, x) in self.cylinder_inertia.iter().enumerate() {
-            let f = format!("legs.cylinder_inertia[{k}]");
-            positive(&f, *x)?;
-            at_most(&f, *x, INERTIA)?;
-        }
-        for (k, x) in self.rod_inertia.iter().enumerate() {
-            let f = format!("legs.rod_inertia[{k}]");
-            positive(&f, *x)?;
-            at_most(&f, *x, INERTIA)?;
-        }
+        p::LEGS_CYLINDER_MASS.check(self.cylinder_mass)?;
+        p::LEGS_ROD_MASS.check(self.rod_mass)?;
+        each_of(&p::LEGS_CYLINDER_INERTIA, &self.cylinder_inertia)?;
+        each_of(&p::LEGS_ROD_INERTIA, &self.rod_inertia)?;
         for (name, [t, a]) in [
             ("legs.cylinder_inertia", self.cylinder_inertia),
             ("legs.rod_inertia", self.rod_inertia),
@@ -714,10 +602,8 @@ impl LegsSpec {
                 ));
             }
         }
-        non_negative("legs.cylinder_com", self.cylinder_com)?;
-        at_most("legs.cylinder_com", self.cylinder_com, POSITION)?;
-        non_negative("legs.rod_com", self.rod_com)?;
-        at_most("legs.rod_com", self.rod_com, POSITION)?;
+        p::LEGS_CYLINDER_COM.check(self.cylinder_com)?;
+        p::LEGS_ROD_COM.check(self.rod_com)?;
         Ok(())
     }
 }
@@ -726,18 +612,14 @@ impl CableSpec {
     /// Checks cable `i` of the list.
     pub fn validate(&self, i: usize) -> Result<(), SuspensionError> {
         let f = |n: &str| format!("cables[{i}].{n}");
-        bounded3(&f("anchor"), self.anchor, POSITION)?;
-        bounded3(&f("attachment"), self.attachment, POSITION)?;
-        positive(&f("ea"), self.ea)?;
-        at_most(&f("ea"), self.ea, EA)?;
-        non_negative(&f("mass_per_length"), self.mass_per_length)?;
-        at_most(&f("mass_per_length"), self.mass_per_length, MASS_PER_LENGTH)?;
-        non_negative(&f("diameter"), self.diameter)?;
-        at_most(&f("diameter"), self.diameter, CABLE_DIAMETER)?;
+        each(&p::CABLE_ANCHOR, &f("anchor"), &self.anchor)?;
+        each(&p::CABLE_ATTACHMENT, &f("attachment"), &self.attachment)?;
+        p::CABLE_EA.check_as(&f("ea"), self.ea)?;
+        p::CABLE_MASS_PER_LENGTH.check_as(&f("mass_per_length"), self.mass_per_length)?;
+        p::CABLE_DIAMETER.check_as(&f("diameter"), self.diameter)?;
         match (self.kind, self.pretension) {
             (CableKind::Stabilizing, Some(t)) => {
-                positive(&f("pretension"), t)?;
-                at_most(&f("pretension"), t, FORCE)?;
+                p::CABLE_PRETENSION.check_as(&f("pretension"), t)?;
             }
             (CableKind::Stabilizing, None) => {
                 return Err(SuspensionError::Layout {
@@ -757,17 +639,12 @@ impl CableSpec {
 impl WindSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        non_negative("wind.mean_speed", self.mean_speed)?;
-        at_most("wind.mean_speed", self.mean_speed, WIND_SPEED)?;
-        within("wind.direction_deg", self.direction_deg, -360.0, 360.0)?;
-        non_negative("wind.turbulence_intensity", self.turbulence_intensity)?;
-        at_most("wind.turbulence_intensity", self.turbulence_intensity, 2.0)?;
-        positive("wind.length_scale", self.length_scale)?;
-        at_most("wind.length_scale", self.length_scale, 1e5)?;
-        non_negative("wind.lateral_ratio", self.lateral_ratio)?;
-        at_most("wind.lateral_ratio", self.lateral_ratio, 10.0)?;
-        non_negative("wind.vertical_ratio", self.vertical_ratio)?;
-        at_most("wind.vertical_ratio", self.vertical_ratio, 10.0)?;
+        p::WIND_MEAN_SPEED.check(self.mean_speed)?;
+        p::WIND_DIRECTION_DEG.check(self.direction_deg)?;
+        p::WIND_TURBULENCE_INTENSITY.check(self.turbulence_intensity)?;
+        p::WIND_LENGTH_SCALE.check(self.length_scale)?;
+        p::WIND_LATERAL_RATIO.check(self.lateral_ratio)?;
+        p::WIND_VERTICAL_RATIO.check(self.vertical_ratio)?;
         if self.harmonics == 0 || self.harmonics > 100_000 {
             return Err(invalid(
                 "wind.harmonics",
@@ -775,7 +652,7 @@ impl WindSpec {
                 "must be between 1 and 100000",
             ));
         }
-        positive("wind.max_frequency_hz", self.max_frequency_hz)?;
+        p::WIND_MAX_FREQUENCY_HZ.check(self.max_frequency_hz)?;
         if self.turbulence_intensity > 0.0 && self.mean_speed <= 0.0 {
             return Err(invalid(
                 "wind.mean_speed",
@@ -790,22 +667,11 @@ impl WindSpec {
 impl SensorSpec {
     /// Checks the section (its rate against the servo's in [`Scenario::validate`]).
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        positive("sensor.rate_hz", self.rate_hz)?;
-        non_negative("sensor.latency_s", self.latency_s)?;
-        non_negative("sensor.position_noise_m", self.position_noise_m)?;
-        at_most("sensor.position_noise_m", self.position_noise_m, 1.0)?;
-        non_negative("sensor.orientation_noise_deg", self.orientation_noise_deg)?;
-        at_most(
-            "sensor.orientation_noise_deg",
-            self.orientation_noise_deg,
-            10.0,
-        )?;
-        non_negative("sensor.encoder_resolution_m", self.encoder_resolution_m)?;
-        at_most(
-            "sensor.encoder_resolution_m",
-            self.encoder_resolution_m,
-            0.1,
-        )?;
+        p::SENSOR_RATE_HZ.check(self.rate_hz)?;
+        p::SENSOR_LATENCY_S.check(self.latency_s)?;
+        p::SENSOR_POSITION_NOISE_M.check(self.position_noise_m)?;
+        p::SENSOR_ORIENTATION_NOISE_DEG.check(self.orientation_noise_deg)?;
+        p::SENSOR_ENCODER_RESOLUTION_M.check(self.encoder_resolution_m)?;
         if let Some(i) = &self.imu {
             i.validate()?;
         }
@@ -819,25 +685,12 @@ impl SensorSpec {
 impl ImuSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        positive("sensor.imu.rate_hz", self.rate_hz)?;
-        at_most("sensor.imu.rate_hz", self.rate_hz, 1e6)?;
-        non_negative("sensor.imu.latency_s", self.latency_s)?;
-        at_most("sensor.imu.latency_s", self.latency_s, LATENCY_S)?;
-        for (f, v) in [
-            (
-                "sensor.imu.gyro_arw_deg_per_sqrt_h",
-                self.gyro_arw_deg_per_sqrt_h,
-            ),
-            ("sensor.imu.gyro_bias_deg_per_h", self.gyro_bias_deg_per_h),
-            (
-                "sensor.imu.accel_vrw_m_per_s_per_sqrt_h",
-                self.accel_vrw_m_per_s_per_sqrt_h,
-            ),
-            ("sensor.imu.accel_bias_mg", self.accel_bias_mg),
-        ] {
-            non_negative(f, v)?;
-            at_most(f, v, 1e4)?;
-        }
+        p::IMU_RATE_HZ.check(self.rate_hz)?;
+        p::IMU_LATENCY_S.check(self.latency_s)?;
+        p::IMU_GYRO_ARW.check(self.gyro_arw_deg_per_sqrt_h)?;
+        p::IMU_GYRO_BIAS.check(self.gyro_bias_deg_per_h)?;
+        p::IMU_ACCEL_VRW.check(self.accel_vrw_m_per_s_per_sqrt_h)?;
+        p::IMU_ACCEL_BIAS_MG.check(self.accel_bias_mg)?;
         Ok(())
     }
 }
@@ -845,24 +698,10 @@ impl ImuSpec {
 impl TrackerSpec {
     /// Checks the section (its rate against the servo's in [`Scenario::validate`]).
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        positive("sensor.tracker.rate_hz", self.rate_hz)?;
-        non_negative("sensor.tracker.latency_s", self.latency_s)?;
-        at_most("sensor.tracker.latency_s", self.latency_s, LATENCY_S)?;
-        non_negative("sensor.tracker.position_noise_m", self.position_noise_m)?;
-        at_most(
-            "sensor.tracker.position_noise_m",
-            self.position_noise_m,
-            1.0,
-        )?;
-        non_negative(
-            "sensor.tracker.orientation_noise_deg",
-            self.orientation_noise_deg,
-        )?;
-        at_most(
-            "sensor.tracker.orientation_noise_deg",
-            self.orientation_noise_deg,
-            10.0,
-        )?;
+        p::TRACKER_RATE_HZ.check(self.rate_hz)?;
+        p::TRACKER_LATENCY_S.check(self.latency_s)?;
+        p::TRACKER_POSITION_NOISE_M.check(self.position_noise_m)?;
+        p::TRACKER_ORIENTATION_NOISE_DEG.check(self.orientation_noise_deg)?;
         Ok(())
     }
 }
@@ -870,30 +709,18 @@ impl TrackerSpec {
 impl ActuatorSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        positive("actuator.max_force", self.max_force)?;
-        at_most("actuator.max_force", self.max_force, FORCE)?;
-        non_negative("actuator.kp", self.kp)?;
-        at_most("actuator.kp", self.kp, GAIN)?;
-        non_negative("actuator.kd", self.kd)?;
-        at_most("actuator.kd", self.kd, GAIN)?;
-        non_negative("actuator.end_stop_stiffness", self.end_stop_stiffness)?;
-        at_most("actuator.end_stop_stiffness", self.end_stop_stiffness, GAIN)?;
+        p::ACTUATOR_MAX_FORCE.check(self.max_force)?;
+        p::ACTUATOR_KP.check(self.kp)?;
+        p::ACTUATOR_KD.check(self.kd)?;
+        p::ACTUATOR_END_STOP_STIFFNESS.check(self.end_stop_stiffness)?;
         if let Some(v) = self.max_speed {
-            positive("actuator.max_speed", v)?;
-            at_most("actuator.max_speed", v, 1e3)?;
+            p::ACTUATOR_MAX_SPEED.check(v)?;
         }
         if let Some(b) = self.bandwidth_hz {
-            positive("actuator.bandwidth_hz", b)?;
-            at_most("actuator.bandwidth_hz", b, 1e6)?;
+            p::ACTUATOR_BANDWIDTH_HZ.check(b)?;
         }
-        non_negative("actuator.coulomb_friction_n", self.coulomb_friction_n)?;
-        at_most(
-            "actuator.coulomb_friction_n",
-            self.coulomb_friction_n,
-            FORCE,
-        )?;
-        non_negative("actuator.viscous_friction", self.viscous_friction)?;
-        at_most("actuator.viscous_friction", self.viscous_friction, GAIN)?;
+        p::ACTUATOR_COULOMB_FRICTION_N.check(self.coulomb_friction_n)?;
+        p::ACTUATOR_VISCOUS_FRICTION.check(self.viscous_friction)?;
         Ok(())
     }
 }
@@ -901,8 +728,7 @@ impl ActuatorSpec {
 impl ControlSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        let (lo, hi) = CONTROL_RATE_HZ;
-        within("control.rate_hz", self.rate_hz, lo, hi)?;
+        p::CONTROL_RATE_HZ.check(self.rate_hz)?;
         if self.prediction_window < 2 || self.prediction_window > 64 {
             return Err(invalid(
                 "control.prediction_window",
@@ -910,14 +736,8 @@ impl ControlSpec {
                 "must be between 2 and 64",
             ));
         }
-        non_negative("control.prediction_lead_s", self.prediction_lead_s)?;
-        at_most(
-            "control.prediction_lead_s",
-            self.prediction_lead_s,
-            LATENCY_S,
-        )?;
-        positive("control.kalman_jerk_psd", self.kalman_jerk_psd)?;
-        at_most("control.kalman_jerk_psd", self.kalman_jerk_psd, 1e6)?;
+        p::CONTROL_PREDICTION_LEAD_S.check(self.prediction_lead_s)?;
+        p::CONTROL_KALMAN_JERK_PSD.check(self.kalman_jerk_psd)?;
         Ok(())
     }
 }
@@ -925,20 +745,8 @@ impl ControlSpec {
 impl SimulationSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        positive("simulation.duration_s", self.duration_s)?;
-        if self.duration_s > 1e6 {
-            return Err(invalid(
-                "simulation.duration_s",
-                self.duration_s,
-                "must be <= 1e6",
-            ));
-        }
-        positive("simulation.output_rate_hz", self.output_rate_hz)?;
-        at_most(
-            "simulation.output_rate_hz",
-            self.output_rate_hz,
-            CONTROL_RATE_HZ.1,
-        )?;
+        p::DURATION.check(self.duration_s)?;
+        p::SIMULATION_OUTPUT_RATE_HZ.check(self.output_rate_hz)?;
         if self.energy_every == 0 || self.energy_every > ENERGY_EVERY {
             return Err(invalid(
                 "simulation.energy_every",
@@ -953,14 +761,12 @@ impl SimulationSpec {
 impl BaseMotionSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        bounded3("base_motion.amplitude_m", self.amplitude_m, 1e3)?;
-        bounded3(
-            "base_motion.rotation_amplitude_deg",
-            self.rotation_amplitude_deg,
-            90.0,
+        each_of(&p::BASE_MOTION_AMPLITUDE_M, &self.amplitude_m)?;
+        each_of(
+            &p::BASE_MOTION_ROTATION_AMPLITUDE_DEG,
+            &self.rotation_amplitude_deg,
         )?;
-        positive("base_motion.frequency_hz", self.frequency_hz)?;
-        at_most("base_motion.frequency_hz", self.frequency_hz, FREQUENCY_HZ)?;
+        p::BASE_MOTION_FREQUENCY_HZ.check(self.frequency_hz)?;
         Ok(())
     }
 }
@@ -992,17 +798,17 @@ fn default_waypoint() -> f64 {
 impl TrackingSpec {
     /// Checks the section.
     pub fn validate(&self) -> Result<(), SuspensionError> {
-        bounded3("tracking.sphere_center", self.sphere_center, POSITION)?;
-        within("tracking.latitude_deg", self.latitude_deg, -90.0, 90.0)?;
-        within("tracking.ramp_s", self.ramp_s, 0.0, 1e5)?;
+        each_of(&p::TRACKING_SPHERE_CENTER, &self.sphere_center)?;
+        p::TRACKING_LATITUDE_DEG.check(self.latitude_deg)?;
+        p::TRACKING_RAMP_S.check(self.ramp_s)?;
         // Below 0.1 s the waypoints would outnumber the control periods of a long track.
-        within("tracking.waypoint_s", self.waypoint_s, 0.1, 3600.0)?;
+        p::TRACKING_WAYPOINT_S.check(self.waypoint_s)?;
         Ok(())
     }
 }
 
 impl Scenario {
-    /// Checks every value against its documented range ([`limits`]) and the sections
+    /// Checks every value against its declared range ([`crate::params`]) and the sections
     /// against each other; the error names the field as the scenario file spells it.
     pub fn validate(&self) -> Result<(), SuspensionError> {
         self.environment.validate()?;
@@ -1140,9 +946,7 @@ impl Scenario {
     /// names the field that makes it too large.
     pub fn check_run_size(&self, duration: f64) -> Result<(), SuspensionError> {
         use crate::sim::{MAX_RECORDS, MAX_WIND_SAMPLES};
-        if !(duration.is_finite() && duration > 0.0) {
-            return Err(invalid("duration", duration, "must be a finite number > 0"));
-        }
+        p::DURATION.check_as("duration", duration)?;
         let dur = number(duration);
         let out_every = (self.control.rate_hz / self.simulation.output_rate_hz)
             .round()

@@ -1,5 +1,6 @@
 //! Typed errors of the suspension library.
 
+use stewart_kinematics::param::OutOfRange;
 use thiserror::Error;
 
 /// Everything that can go wrong while building or running a suspension model.
@@ -39,46 +40,23 @@ pub enum SuspensionError {
     },
 }
 
-/// Checks that `value` is finite; names `field` otherwise.
-pub(crate) fn finite(field: &str, value: f64) -> Result<f64, SuspensionError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(invalid(field, value, "must be a finite number"))
-    }
-}
-
-/// Checks `value > 0` and finite.
-pub(crate) fn positive(field: &str, value: f64) -> Result<f64, SuspensionError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(invalid(field, value, "must be a finite number > 0"))
-    }
-}
-
-/// Checks `value >= 0` and finite.
-pub(crate) fn non_negative(field: &str, value: f64) -> Result<f64, SuspensionError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(invalid(field, value, "must be a finite number >= 0"))
-    }
-}
-
-/// Checks every component of a vector for finiteness.
-pub(crate) fn finite3(field: &str, v: [f64; 3]) -> Result<[f64; 3], SuspensionError> {
-    for (k, x) in v.iter().enumerate() {
-        finite(&format!("{field}[{k}]"), *x)?;
-    }
-    Ok(v)
-}
-
 /// Builds an [`SuspensionError::Invalid`].
 pub(crate) fn invalid(field: &str, value: f64, why: &str) -> SuspensionError {
     SuspensionError::Invalid {
         field: field.to_string(),
         value,
         why: why.to_string(),
+    }
+}
+
+/// A value outside its declared range ([`crate::params`]) is an
+/// [`SuspensionError::Invalid`] naming the same field, value and requirement.
+impl From<OutOfRange> for SuspensionError {
+    fn from(e: OutOfRange) -> Self {
+        SuspensionError::Invalid {
+            field: e.field,
+            value: e.value,
+            why: e.requirement,
+        }
     }
 }

@@ -5,8 +5,9 @@
 //! receivers against the wind-driven motion of the car. The two platforms are coupled
 //! through the legs: the actuator forces that hold the receivers push back on the car.
 //!
-//! * [`config`]: the scenario's sections; [`build::build`] turns a scenario into a
-//!   [`model::Model`] with its cables cut, its design equilibrium and its modes.
+//! * [`config`]: the scenario's sections, each checked through the declared ranges of
+//!   [`params`]; [`build::build`] turns a scenario into a [`model::Model`] with its cables
+//!   cut, its design equilibrium and its modes.
 //! * [`dynamics`]: forward dynamics of the 14 bodies (car, platform, six cylinders and
 //!   rods in Euler parameters, seed eq. 4 joints) with the legs block-eliminated
 //!   ([`leg`]); [`integrator`]: RK4 with projection; [`statics`], [`modal`].
@@ -82,6 +83,14 @@ pub mod fusion;
 pub mod history;
 pub mod metrics;
 pub mod monitor;
+/// The scenario's declared parameters: each numeric value with its unit and range.
+///
+/// ```
+/// use stewart_suspension::params;
+/// let e = params::WIND_MEAN_SPEED.check(-3.0).unwrap_err();
+/// assert_eq!(e.to_string(), "wind.mean_speed = -3 must be a finite number in [0, 100] m/s");
+/// ```
+pub mod params;
 pub mod sensor;
 pub mod sim;
 pub mod spectrum;

@@ -16,7 +16,7 @@ fn out_of_range_values_name_their_field() {
     s.wind.mean_speed = -3.0;
     assert_eq!(
         message(&s),
-        "wind.mean_speed = -3 must be a finite number >= 0"
+        "wind.mean_speed = -3 must be a finite number in [0, 100] m/s"
     );
     let mut s = common::reference();
     s.car.mass = f64::NAN;
@@ -84,15 +84,31 @@ fn runs_that_would_allocate_too_much_name_their_field() {
             .to_string()
     };
     let mut s = common::reference();
-    s.wind.max_frequency_hz = 1e9;
-    let m = run(&s, 600.0);
-    assert!(m.starts_with("wind.max_frequency_hz = 1e9 "), "{m}");
-    let mut s = common::reference();
-    s.sensor.latency_s = 1e12;
+    s.wind.max_frequency_hz = 1e5;
     let m = run(&s, 600.0);
     assert!(
-        m.starts_with("sensor.latency_s = 1e12 must not exceed the run's duration (600 s)"),
+        m.starts_with("wind.max_frequency_hz = 100000 would need 2.404e8 wind samples"),
         "{m}"
+    );
+    let mut s = common::reference();
+    s.sensor.latency_s = 1e3;
+    let m = run(&s, 600.0);
+    assert!(
+        m.starts_with("sensor.latency_s = 1000 must not exceed the run's duration (600 s)"),
+        "{m}"
+    );
+    // Beyond what any run allows, refused with the scenario (their declared ranges).
+    let mut s = common::reference();
+    s.wind.max_frequency_hz = 1e9;
+    assert_eq!(
+        message(&s),
+        "wind.max_frequency_hz = 1e9 must be a finite number in (0, 1e6] Hz"
+    );
+    let mut s = common::reference();
+    s.sensor.latency_s = 1e12;
+    assert_eq!(
+        message(&s),
+        "sensor.latency_s = 1e12 must be a finite number in [0, 1e6] s"
     );
     let mut s = common::reference();
     s.control.rate_hz = 1e5;

@@ -22,6 +22,9 @@ use crate::progress::{self, Count};
 use std::path::PathBuf;
 use stewart_climb::climb_with_progress;
 
+/// The declared ranges of `climb robot`'s injected faults.
+pub use robot::fault_params::ALL as FAULT_PARAMS;
+
 /// Arguments of `stewart climb`.
 #[derive(clap::Args, Debug)]
 #[command(args_conflicts_with_subcommands = true)]

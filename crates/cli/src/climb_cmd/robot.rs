@@ -59,12 +59,39 @@ pub struct RobotArgs {
     fault_seed: u64,
 }
 
+/// The declared ranges of the simulated robot's injected faults (this command's own
+/// options: no file or protocol field stands for them).
+pub(crate) mod fault_params {
+    use stewart_kinematics::param::Param;
+    /// A probability per reading or per command.
+    pub const PROBABILITY: Param = Param::closed("probability", "", 0.0, 1.0, "a probability");
+    /// `--ranger-noise`: added to every range reading.
+    pub const RANGER_NOISE: Param = Param::closed(
+        "--ranger-noise",
+        "m",
+        0.0,
+        0.1,
+        "a ranger whose noise passes 0.1 m no longer sees a trunk's curvature",
+    );
+    /// `--actuator-lag`: the fraction of a setpoint step the legs fall behind.
+    pub const ACTUATOR_LAG: Param = Param::closed(
+        "--actuator-lag",
+        "",
+        0.0,
+        0.999,
+        "a fraction of each step; at 1 the legs would never move",
+    );
+    /// Every declared fault parameter.
+    pub const ALL: &[Param] = &[PROBABILITY, RANGER_NOISE, ACTUATOR_LAG];
+}
+
+fn declared(p: stewart_kinematics::param::Param, field: &str, v: f64) -> CliResult<f64> {
+    p.check_as(field, v)
+        .map_err(|e| CliError::input(e.to_string()))
+}
+
 fn probability(name: &str, p: f64) -> CliResult<f64> {
-    if (0.0..=1.0).contains(&p) {
-        Ok(p)
-    } else {
-        Err(CliError::input(format!("--{name} = {p} must be in [0, 1]")))
-    }
+    declared(fault_params::PROBABILITY, &format!("--{name}"), p)
 }
 
 fn faults(a: &RobotArgs) -> CliResult<Faults> {
@@ -85,12 +112,7 @@ fn faults(a: &RobotArgs) -> CliResult<Faults> {
             Some((r, k - 1))
         }
     };
-    if !(a.ranger_noise.is_finite() && (0.0..=0.1).contains(&a.ranger_noise)) {
-        return Err(CliError::input(format!(
-            "--ranger-noise = {} must be in [0, 0.1] m",
-            a.ranger_noise
-        )));
-    }
+    declared(fault_params::RANGER_NOISE, "--ranger-noise", a.ranger_noise)?;
     if let Some(r) = a.clamp_fails {
         if !(1..=2).contains(&r) {
             return Err(CliError::input(format!(
@@ -98,12 +120,7 @@ fn faults(a: &RobotArgs) -> CliResult<Faults> {
             )));
         }
     }
-    if !(0.0..1.0).contains(&a.actuator_lag) {
-        return Err(CliError::input(format!(
-            "--actuator-lag = {} must be in [0, 1)",
-            a.actuator_lag
-        )));
-    }
+    declared(fault_params::ACTUATOR_LAG, "--actuator-lag", a.actuator_lag)?;
     Ok(Faults {
         stuck_ranger: stuck,
         ranger_noise: a.ranger_noise,

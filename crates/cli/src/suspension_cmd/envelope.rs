@@ -1,7 +1,7 @@
 //! `stewart suspension envelope`: the receivers' RMS errors against the mean wind speed and
 //! the base sensor's latency, one run per pair, in parallel.
 
-use super::{library_error, parse_controller, CliError, CliResult};
+use super::{parse_controller, CliError, CliResult};
 use crate::output;
 use crate::plot::{draw_legend, labelled_line, linear_chart, plot_error, write_svg, Axes, Frame};
 use crate::progress::{self, Count};
@@ -10,9 +10,12 @@ use rayon::prelude::*;
 use serde_json::json;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
+use stewart_kinematics::fmt::number;
+use stewart_kinematics::param::Param;
 use stewart_suspension::build::{build, System};
 use stewart_suspension::config::ControllerKind;
 use stewart_suspension::metrics::{Summary, SPEC_ORIENTATION_DEG, SPEC_POSITION_M};
+use stewart_suspension::params::{ENVELOPE_LATENCY, ENVELOPE_WIND};
 use stewart_suspension::sim::{simulate, RunOptions};
 use stewart_suspension::SuspensionError;
 
@@ -87,27 +90,25 @@ fn controllers(names: &[String], default: ControllerKind) -> CliResult<Vec<Contr
     Ok(out)
 }
 
-fn check_list(name: &str, values: &[f64], lo: f64, hi: f64, unit: &str) -> CliResult {
+fn check_list(values: &[f64], range: Param) -> CliResult {
     if values.is_empty() {
         return Err(CliError::input(format!(
-            "--{name} needs at least one value"
+            "{} needs at least one value",
+            range.field
         )));
     }
     for (k, &v) in values.iter().enumerate() {
-        if !(v.is_finite() && v >= lo && v <= hi) {
-            return Err(CliError::input(format!(
-                "--{name}: item {} = {v} must be in [{lo}, {hi}] {unit}",
-                k + 1
-            )));
-        }
+        range
+            .check_as(&format!("{}: item {}", range.field, k + 1), v)
+            .map_err(|e| CliError::input(e.to_string()))?;
     }
     Ok(())
 }
 
 /// Runs `stewart suspension envelope`.
 pub fn run(a: &EnvelopeArgs) -> CliResult {
-    check_list("winds", &a.winds, 0.5, 60.0, "m/s")?;
-    check_list("latencies", &a.latencies, 0.0, 2.0, "s")?;
+    check_list(&a.winds, ENVELOPE_WIND)?;
+    check_list(&a.latencies, ENVELOPE_LATENCY)?;
     let loaded = super::load_scenario(a.scenario.as_deref(), a.duration)?;
     let kinds = controllers(&a.controller, loaded.scenario.control.controller)?;
     let mut seeds = a.seed.clone();
@@ -130,8 +131,12 @@ pub fn run(a: &EnvelopeArgs) -> CliResult {
             s.wind.mean_speed = wind;
             s.sensor.latency_s = latency;
             let sys = build(&s).map_err(|e| {
-                library_error(
-                    &format!("{} at wind {wind} m/s, latency {latency} s", loaded.origin),
+                loaded.error(
+                    &format!(
+                        "at wind {} m/s, latency {} s",
+                        number(wind),
+                        number(latency)
+                    ),
                     e,
                 )
             })?;

@@ -117,11 +117,9 @@ fn load_scenario(
 ) -> CliResult<scenario_file::Loaded> {
     let mut loaded = scenario_file::load(path)?;
     if let Some(d) = duration {
-        if !(d.is_finite() && d > 0.0 && d <= 1e6) {
-            return Err(CliError::input(format!(
-                "--duration = {d} must be a number of seconds in (0, 1e6]"
-            )));
-        }
+        stewart_suspension::params::DURATION
+            .check_as("--duration", d)
+            .map_err(|e| CliError::input(e.to_string()))?;
         loaded.set_duration(d)?;
     }
     Ok(loaded)
@@ -151,7 +149,7 @@ fn prepare(c: &CommonArgs) -> CliResult<(System, scenario_file::Loaded, RunOptio
             .validate()
             .map_err(|e| CliError::input(format!("--cable-nodes: {e}")))?;
     }
-    let sys = build(&loaded.scenario).map_err(|e| library_error(&loaded.origin, e))?;
+    let sys = build(&loaded.scenario).map_err(|e| loaded.error("", e))?;
     let base = RunOptionsBase {
         duration: loaded.scenario.simulation.duration_s,
         seed,

@@ -1,6 +1,6 @@
 //! Suspension scenario files, read by `stewart_formats::suspension`.
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 use crate::files;
 use std::path::Path;
 use stewart_formats::suspension::SuspensionScenario;
@@ -30,6 +30,25 @@ pub fn load(path: Option<&Path>) -> CliResult<Loaded> {
 }
 
 impl Loaded {
+    /// A library error about this scenario (from building or running it): a value or a
+    /// layout is named with its field and its line in the file (exit code 2); any other
+    /// error is a computation's (exit code 1), prefixed with `context`.
+    pub fn error(&self, context: &str, e: stewart_suspension::SuspensionError) -> CliError {
+        use stewart_suspension::SuspensionError::{Invalid, Layout};
+        match e {
+            Invalid { .. } | Layout { .. } => {
+                let located = files::input(self.file.error(e));
+                if context.is_empty() {
+                    located
+                } else {
+                    CliError::input(format!("{located} ({context})"))
+                }
+            }
+            _ if context.is_empty() => CliError::compute(format!("{}: {e}", self.origin)),
+            _ => CliError::compute(format!("{} {context}: {e}", self.origin)),
+        }
+    }
+
     /// Sets the run's duration (`--duration`), refusing a run too large to allocate or
     /// compute with the scenario's field that makes it so.
     pub fn set_duration(&mut self, duration: f64) -> CliResult {

@@ -78,13 +78,14 @@ impl SuspensionScenario {
     /// (`--duration`): refused unless in (0, 1e6] s and within the run-size limits
     /// ([`Scenario::check_run_size`]), naming the scenario's field that makes it too large.
     pub fn set_duration(&mut self, duration: f64, option: &str) -> Result<()> {
-        if !(duration.is_finite() && duration > 0.0 && duration <= 1e6) {
+        if let Err(e) = stewart_suspension::params::DURATION.check(duration) {
             return Err(FormatError::at(
                 option,
                 None,
                 format!(
-                    "{} must be a number of seconds in (0, 1e6]",
-                    stewart_kinematics::fmt::number(duration)
+                    "{} {}",
+                    stewart_kinematics::fmt::number(duration),
+                    e.requirement
                 ),
             ));
         }
@@ -144,13 +145,13 @@ mod tests {
     fn fields_are_blamed_as_written_with_their_lines() {
         let e = err(&FAST.replace("rate_hz = 200.0", "rate_hz = 1e-300"));
         assert!(
-            e.contains("control.rate_hz = 1e-300 must be at least 1"),
+            e.contains("control.rate_hz = 1e-300 must be a finite number in [1, 100000] Hz"),
             "{e}"
         );
         assert!(e.starts_with("f.toml: line "), "{e}");
         let e = err(&FAST.replace("latency_s = 0.24", "latency_s = 1e6"));
         assert!(
-            e.contains("sensor.latency_s = 1000000 must not exceed the run's duration"),
+            e.contains("sensor.latency_s = 1e6 must not exceed the run's duration"),
             "{e}"
         );
         let e = err(&FAST.replace("accel_bias_mg = 1.0", "accel_bias_mg = -1.0"));
@@ -167,7 +168,7 @@ mod tests {
         );
         let e = err(&FAST.replace("mass = 26180.0", "mass = 1e308"));
         assert!(
-            e.contains("car.mass = 1e308 must be at most 100000000"),
+            e.contains("car.mass = 1e308 must be a finite number in (0, 1e8] kg"),
             "{e}"
         );
         let e = err(&FAST.replace("gravity = 9.81", "gravity = -9.81"));
@@ -187,10 +188,7 @@ mod tests {
     fn durations_that_would_blow_up_are_refused_up_front() {
         let mut s = parse(FAST, "f.toml").unwrap();
         let e = s.set_duration(1e300, "--duration").unwrap_err().to_string();
-        assert_eq!(
-            e,
-            "--duration: 1e300 must be a number of seconds in (0, 1e6]"
-        );
+        assert_eq!(e, "--duration: 1e300 must be a finite number in (0, 1e6] s");
         let mut s = parse(
             &FAST.replace("output_rate_hz = 20.0", "output_rate_hz = 1e5"),
             "f.toml",
