@@ -630,3 +630,45 @@ fn a_cable_layout_found_while_building_is_named_with_its_line() {
         );
     }
 }
+
+#[test]
+fn leg_forces_count_tension_positive_as_the_sizing_table_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = common::stewart()
+        .args(["suspension", "--duration", "4", "--json", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = common::json(&out.stdout);
+    let csv = std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for (i, leg) in v["sizing"]["legs"].as_array().unwrap().iter().enumerate() {
+        let col = header
+            .iter()
+            .position(|h| *h == format!("f{}_n", i + 1))
+            .unwrap();
+        let f: Vec<f64> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+            .collect();
+        let (lo, hi) = f
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        let pull = leg["peak_tension_n"].as_f64().unwrap();
+        let push = leg["peak_compression_n"].as_f64().unwrap();
+        // The table's peaks are over every step, the series a 20 Hz sample of them: within
+        // them (to the series' 1 mN rounding), and the largest pull close to the peak.
+        assert!(
+            hi <= pull + 1e-3 && lo >= -push - 1e-3,
+            "leg {}: [{lo}, {hi}] vs push {push}, pull {pull}",
+            i + 1
+        );
+        assert!(hi > 0.8 * pull, "leg {}: {hi} vs {pull}", i + 1);
+    }
+}

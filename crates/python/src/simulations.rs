@@ -537,8 +537,9 @@ pub fn suspension<'py>(
     }
     for i in 0..6 {
         cols.push((
+            // Tension positive, as in timeseries.csv and the climb's forces.
             format!("f{}_n", i + 1),
-            r.iter().map(|x| x.forces[i]).collect(),
+            r.iter().map(|x| 0.0 - x.forces[i]).collect(),
         ));
     }
     cols.push((

@@ -3,7 +3,9 @@
 use std::fmt::Write;
 use stewart_suspension::sim::{Record, Run};
 
-/// One line per recorded sample.
+/// One line per recorded sample. Leg forces `f1_n … f6_n` count tension positive, as the
+/// climb's `forces.csv`, `ik --wrench` and the sizing tables' `peak_pull_n` do (the
+/// simulation's own actuator forces count extension positive: they are negated here).
 pub fn csv(records: &[Record]) -> String {
     let mut s = String::with_capacity(records.len() * 400 + 512);
     s.push_str(
@@ -24,17 +26,21 @@ pub fn csv(records: &[Record]) -> String {
         {
             let _ = write!(s, ",{v:.9}");
         }
-        for v in r
-            .forces
-            .iter()
-            .chain(std::iter::once(&r.min_tension))
-            .chain(&r.wind)
-        {
+        for f in r.forces {
+            let _ = write!(s, ",{:.3}", tension(f));
+        }
+        for v in std::iter::once(&r.min_tension).chain(&r.wind) {
             let _ = write!(s, ",{v:.3}");
         }
         s.push('\n');
     }
     s
+}
+
+/// An actuator force (extension positive) as the tension it puts in its leg.
+fn tension(extending: f64) -> f64 {
+    // `0.0 - x` keeps a zero force `0` (not `-0`) in the table.
+    0.0 - extending
 }
 
 /// Base and receiver displacement magnitudes of every controller, side by side.

@@ -207,7 +207,7 @@ def blueprint(climb: bool) -> Any:
             rrb.Vertical(
                 rrb.TimeSeriesView(origin="/legs", name="leg lengths, m"),
                 rrb.TimeSeriesView(origin="/errors", name="errors"),
-                *([] if climb else [rrb.TimeSeriesView(origin="/forces", name="leg forces, N")]),
+                *([] if climb else [rrb.TimeSeriesView(origin="/forces", name="leg forces (tension +), N")]),
             ),
             column_shares=[3, 2],
         ),
