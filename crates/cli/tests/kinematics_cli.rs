@@ -384,3 +384,32 @@ fn all_modes_without_a_real_solution_is_a_failed_computation() {
         .args(["--lengths", "1,1,1,1,1,1", "--method", "all", "--json"]);
     one_line_error(&mut cmd, 1, "no real assembly mode");
 }
+
+#[test]
+fn fk_all_names_its_method_and_the_modes_with_the_legs_between_the_rings() {
+    let args = [
+        "fk",
+        "--lengths",
+        "0.6,0.6,0.6,0.6,0.6,0.6",
+        "--method",
+        "all",
+    ];
+    let out = common::stewart().args(args).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.starts_with("method: all, 2 solution(s)"), "{text}");
+    let v = common::json_stdout(common::stewart().args(args).arg("--json"));
+    let sols = v["solutions"].as_array().unwrap();
+    // Equal legs, level rings: the pose above ring 1 and its mirror image below it; only
+    // the first has its legs between the rings (joint angles below 90°).
+    let above: Vec<usize> = (0..sols.len())
+        .filter(|&k| sols[k]["xyz_rpy_deg"][2].as_f64().unwrap() > 0.0)
+        .collect();
+    assert_eq!(above.len(), 1);
+    assert_eq!(v["between_rings"], serde_json::json!(above));
+    let marked: Vec<&str> = text
+        .lines()
+        .filter(|l| l.contains("legs between the rings"))
+        .collect();
+    assert_eq!(marked.len(), 1);
+    assert!(marked[0].starts_with(&format!("#{}:", above[0])), "{text}");
+}

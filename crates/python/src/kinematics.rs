@@ -39,25 +39,33 @@ fn array<'py, const D: usize>(
 }
 
 /// The limits of `stewart ik`'s options, checked with its messages.
+/// `None` stands for the geometry's design limit, else `stewart ik`'s default (90°, 0.025 m).
 fn ik_limits(
     g: &Geometry,
-    max_joint_angle_deg: f64,
-    leg_radius: f64,
+    max_joint_angle_deg: Option<f64>,
+    leg_radius: Option<f64>,
     max_condition: f64,
 ) -> Res<Limits> {
     let input = |e: OutOfRange| Fail::input(e.to_string());
-    let a = MAX_JOINT_ANGLE_DEG
-        .named("max_joint_angle_deg")
-        .check(max_joint_angle_deg)
-        .map_err(input)?;
-    let leg_radius = LEG_RADIUS
-        .named("leg_radius")
-        .check(leg_radius)
-        .map_err(input)?;
+    let design = g.design_limits();
+    let a = match max_joint_angle_deg {
+        Some(a) => MAX_JOINT_ANGLE_DEG
+            .named("max_joint_angle_deg")
+            .check(a)
+            .map_err(input)?
+            .to_radians(),
+        None => design
+            .max_joint_angle
+            .unwrap_or(stewart_kinematics::workspace::DEFAULT_MAX_JOINT_ANGLE),
+    };
+    let leg_radius = match leg_radius {
+        Some(r) => LEG_RADIUS.named("leg_radius").check(r).map_err(input)?,
+        None => design.leg_radius.unwrap_or(0.025),
+    };
     let max_condition = declared::max_condition("max_condition", max_condition).map_err(input)?;
     Ok(Limits {
         stroke: g.limits(),
-        max_joint_angle: Some(a.to_radians()),
+        max_joint_angle: Some(a),
         leg_radius: (leg_radius > 0.0).then_some(leg_radius),
         max_condition,
     })
@@ -118,8 +126,8 @@ pub fn ik<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let g = &geometry.g;
     let details = args::flag("details", details)?;
-    let max_joint_angle_deg = args::number("max_joint_angle_deg", max_joint_angle_deg)?;
-    let leg_radius = args::number("leg_radius", leg_radius)?;
+    let max_joint_angle_deg = args::opt_number("max_joint_angle_deg", Some(max_joint_angle_deg))?;
+    let leg_radius = args::opt_number("leg_radius", Some(leg_radius))?;
     let max_condition = args::number("max_condition", max_condition)?;
     let limits = ik_limits(g, max_joint_angle_deg, leg_radius, max_condition)?;
     let shape = poses.shape().to_vec();

@@ -125,6 +125,29 @@ struct FkOutput {
     homotopy_runs: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     complex_solutions: Option<Vec<ComplexJson>>,
+    /// `--method all`: the indices of the modes with every leg between the rings (each
+    /// leaves ring 1 on the side of its normal and meets ring 2 from the other side, all
+    /// joint angles below 90°): the modes a robot assembled above its base can be in.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    between_rings: Option<Vec<usize>>,
+}
+
+/// Whether every leg of `pose` lies between the rings (all joint angles below 90°).
+fn legs_between_rings(g: &Geometry, pose: &Isometry3<f64>) -> bool {
+    let a = stewart_kinematics::joint_angles(g, pose);
+    let right = std::f64::consts::FRAC_PI_2;
+    a.universal.iter().chain(&a.spherical).all(|&x| x < right)
+}
+
+impl Method {
+    /// The name as the option spells it (`newton`, `constraints`, `all`).
+    fn name(self) -> &'static str {
+        match self {
+            Method::Newton => "newton",
+            Method::Constraints => "constraints",
+            Method::All => "all",
+        }
+    }
 }
 
 /// Runs `stewart fk`.
@@ -165,8 +188,8 @@ pub fn run(args: &FkArgs) -> CliResult {
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "method: {:?}, {} solution(s)",
-        args.method,
+        "method: {}, {} solution(s)",
+        args.method.name(),
         out.solutions.len()
     );
     if let (Some(finite), Some(diverged), Some(failed), Some(runs)) = (
@@ -182,9 +205,15 @@ pub fn run(args: &FkArgs) -> CliResult {
     }
     for (k, s) in out.solutions.iter().enumerate() {
         let v = s.xyz_rpy_deg;
+        let between = match &out.between_rings {
+            Some(b) if b.contains(&k) => {
+                " (legs between the rings: a robot assembled above its base)"
+            }
+            _ => "",
+        };
         let _ = writeln!(
             text,
-            "#{k}: position [{:.9}, {:.9}, {:.9}] m, roll/pitch/yaw [{:.7}, {:.7}, {:.7}] deg, residual {:.1e} m, {} iterations, condition {:.1}",
+            "#{k}: position [{:.9}, {:.9}, {:.9}] m, roll/pitch/yaw [{:.7}, {:.7}, {:.7}] deg, residual {:.1e} m, {} iterations, condition {:.1}{between}",
             v[0], v[1], v[2], v[3], v[4], v[5], s.residual, s.iterations, s.condition_number
         );
     }
@@ -207,8 +236,10 @@ fn solve(
         paths_failed: None,
         homotopy_runs: None,
         complex_solutions: None,
+        between_rings: None,
     };
-    let fail = |e: fk::FkError| CliError::compute(format!("forward kinematics ({method:?}): {e}"));
+    let fail =
+        |e: fk::FkError| CliError::compute(format!("forward kinematics ({}): {e}", method.name()));
     match method {
         Method::Newton => fk::newton(g, lengths, guess, &opts).map(one).map_err(fail),
         Method::Constraints => fk::constraints(g, lengths, guess, &opts)
@@ -260,6 +291,11 @@ fn solve(
                         })
                         .collect()
                 }),
+                between_rings: Some(
+                    (0..all.real.len())
+                        .filter(|&k| legs_between_rings(g, &all.real[k].pose))
+                        .collect(),
+                ),
             })
         }
     }

@@ -129,15 +129,17 @@ def ik(
     poses: Any,
     *,
     details: bool = True,
-    max_joint_angle_deg: float = 90.0,
-    leg_radius: float = 0.025,
+    max_joint_angle_deg: Optional[float] = None,
+    leg_radius: Optional[float] = None,
     max_condition: float = DEFAULT_SINGULAR_CONDITION,
     out: Optional[F64] = None,
 ) -> IkResult:
     """Leg lengths of ``(N, 7)`` or ``(N, 4, 4)`` poses (seed eqs. 2–3), with the
     actuator-limit mask and, unless ``details=False``, the margins to every limit
     (as ``stewart ik`` reports them, with its defaults), the condition number and the
-    joint angles.
+    joint angles. ``max_joint_angle_deg`` and ``leg_radius`` left out (``None``) are the
+    geometry's own design limits (a file's ``[actuators]``; the built-in robot's 40° joints
+    and 0.025 m legs), else 90° and 0.025 m, as for ``stewart ik``.
 
     ``out``, when given, is a writable, C-contiguous float64 ``(N, 6)`` array that
     receives the lengths and is returned as ``lengths``: repeated calls over large
@@ -156,7 +158,7 @@ def ik(
     >>> g = stewart.Geometry.builtin()
     >>> r = stewart.ik(g, np.array([[0.0, 0.0, 0.62, 1.0, 0.0, 0.0, 0.0]]))
     >>> r.lengths.shape, bool(r.within_limits[0]), r.binding_names()
-    ((1, 6), True, ['stroke'])
+    ((1, 6), True, ['joint_angle'])
     """
     g = as_geometry(geometry)
     d = _native.ik(

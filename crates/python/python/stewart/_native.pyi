@@ -51,8 +51,8 @@ def ik(
     geometry: Geometry,
     poses: _F64,
     details: bool,
-    max_joint_angle_deg: float,
-    leg_radius: float,
+    max_joint_angle_deg: Optional[float],
+    leg_radius: Optional[float],
     max_condition: float,
     out: Optional[_F64] = ...,
 ) -> Dict[str, Any]: ...
