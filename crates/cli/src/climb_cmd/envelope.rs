@@ -375,7 +375,7 @@ fn plot(file: &Path, e: &Envelope, scenario: &str) -> CliResult {
             // Room above the seeds' rows for the legend.
             let y = -0.5..(seeds.len() as f64 + 1.5);
             let unit = q.unit();
-            let x_desc = format!("{} ({unit})", q.key());
+            let x_desc = format!("{} ({unit})", q.title());
             let title = format!("{}: {}", q.title(), shown(l, unit, digits(*q)));
             let label_seed = |v: &f64| {
                 let k = v.round();
@@ -426,7 +426,13 @@ fn plot(file: &Path, e: &Envelope, scenario: &str) -> CliResult {
                 ))
                 .map_err(plot_error)?
                 .label(format!("design {design} {unit}"))
-                .legend(line_glyph(BLACK.stroke_width(2)));
+                // Two dashes, as the line is drawn.
+                .legend(|(x, y)| {
+                    let s = BLACK.stroke_width(2);
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8, 0)], s)
+                        + PathElement::new(vec![(13, 0), (20, 0)], s)
+                });
             if let Some(v) = l.passed {
                 chart
                     .draw_series(LineSeries::new(

@@ -218,7 +218,12 @@ fn leg_panel(
 }
 
 /// A dashed black horizontal line at height `y` across `x`, named `label` in the legend.
-fn dashed_level(chart: &mut LinearChart<'_, '_>, x: Range<f64>, y: f64, label: &str) -> CliResult {
+fn dashed_level<'a, 'b: 'a>(
+    chart: &mut LinearChart<'a, 'b>,
+    x: Range<f64>,
+    y: f64,
+    label: &str,
+) -> CliResult {
     chart
         .draw_series(DashedLineSeries::new(
             [(x.start, y), (x.end, y)],
@@ -228,7 +233,12 @@ fn dashed_level(chart: &mut LinearChart<'_, '_>, x: Range<f64>, y: f64, label: &
         ))
         .map_err(plot_error)?
         .label(label)
-        .legend(line_glyph(BLACK));
+        // Two dashes, as the line is drawn.
+        .legend(|(x, y)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (8, 0)], BLACK)
+                + PathElement::new(vec![(13, 0), (20, 0)], BLACK)
+        });
     Ok(())
 }
 
@@ -421,6 +431,10 @@ fn phase_bands(
     spans: &[(f64, f64, Phase)],
     y: Range<f64>,
 ) -> CliResult {
+    // A run of one phase gets no bands: a band over the whole plot says nothing.
+    if spans.iter().all(|s| s.2 == spans[0].2) {
+        return Ok(());
+    }
     let x = chart.x_range();
     let width = (x.end - x.start).max(1e-12);
     let mut named = [false; 4];

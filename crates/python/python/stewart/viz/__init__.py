@@ -29,8 +29,22 @@ __all__ = ["log_climb", "log_suspension", "save", "blueprint", "climb_recording"
 RED = [230, 60, 50]
 BLUE = [60, 120, 230]
 GREY = [150, 150, 150]
-GREEN = [60, 180, 90]
 ORANGE = [240, 160, 40]
+# One colour per leg, the same in the 3D view, the time series and the SVG plots
+# (the binary's `plot::PALETTE`).
+LEG_COLORS = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [140, 86, 75]]
+
+
+def _leg_series(rr: Any, rec: Any, prefixes: List[str]) -> None:
+    """Each leg's series drawn in its own colour, named by its leg."""
+    for prefix in prefixes:
+        for i in range(6):
+            rr.log(
+                f"{prefix}{i + 1}",
+                rr.SeriesLines(colors=[LEG_COLORS[i]], names=[f"leg {i + 1}"]),
+                static=True,
+                recording=rec,
+            )
 
 
 def _rr() -> Any:
@@ -72,6 +86,7 @@ def log_climb(result: ClimbResult, recording: Any = None) -> None:
     """Logs a climb (see the module's description)."""
     rr = _rr()
     rec = recording
+    _leg_series(rr, rec, ["legs/l"])
     scene = result.scene
     geometry = scene["geometry"]
     axis = np.asarray(scene["axis"])
@@ -128,7 +143,7 @@ def log_climb(result: ClimbResult, recording: Any = None) -> None:
             )
         rr.log(
             "world/legs",
-            rr.LineStrips3D(np.stack([a, b], 1), colors=[GREEN], radii=0.01),
+            rr.LineStrips3D(np.stack([a, b], 1), colors=LEG_COLORS, radii=0.01),
             recording=rec,
         )
         for i in range(6):
@@ -140,6 +155,7 @@ def log_suspension(result: SuspensionResult, recording: Any = None) -> None:
     """Logs a suspension run (see the module's description)."""
     rr = _rr()
     rec = recording
+    _leg_series(rr, rec, ["legs/l", "forces/f"])
     ts = result.timeseries
     view = result.view()
     origin = view["origin"]
@@ -167,7 +183,7 @@ def log_suspension(result: SuspensionResult, recording: Any = None) -> None:
             rr.LineStrips3D([np.vstack([b, b[:1]])], colors=[BLUE], radii=0.02),
             recording=rec,
         )
-        rr.log("world/robot/legs", rr.LineStrips3D(np.stack([a, b], 1), colors=[GREEN], radii=0.03), recording=rec)
+        rr.log("world/robot/legs", rr.LineStrips3D(np.stack([a, b], 1), colors=LEG_COLORS, radii=0.03), recording=rec)
         rr.log(
             "world/cables",
             rr.LineStrips3D(list(cables[k]), colors=cable_colors, radii=rr.Radius.ui_points(2.0)),
