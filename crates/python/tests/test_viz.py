@@ -67,12 +67,15 @@ def test_suspension_recording(tmp_path) -> None:
     path = tmp_path / "s.rrd"
     viz.save(r, str(path))
     df = read_back(path)
-    for entity in ["/world/robot/cabin", "/world/robot/receiver", "/world/robot/legs", "/errors/platform_position_m", "/forces/f1"]:
+    for entity in ["/world/robot/cabin", "/world/robot/receiver", "/world/robot/legs", "/receiver/position_error_mm", "/cabin/offset_m", "/forces/f1"]:
         assert columns_of(df, entity), entity
-    col = [c for c in columns_of(df, "/errors/platform_position_m") if "scalars" in c][0]
+    # The receivers' error in millimetres, on its own axes (the cabin's, in metres, apart).
+    col = [c for c in columns_of(df, "/receiver/position_error_mm") if "scalars" in c][0]
     got = np.concatenate([np.atleast_1d(v) for v in df[col].dropna()])
-    want = np.linalg.norm(np.stack([r.timeseries[f"platform_e{c}_m"] for c in "xyz"], -1), axis=1)
-    np.testing.assert_allclose(np.unique(got), np.unique(want), rtol=0, atol=1e-12)
+    want = 1e3 * np.linalg.norm(np.stack([r.timeseries[f"platform_e{c}_m"] for c in "xyz"], -1), axis=1)
+    np.testing.assert_allclose(np.unique(got), np.unique(want), rtol=0, atol=1e-9)
+    col = [c for c in columns_of(df, "/receiver/spec_mm") if "scalars" in c][0]
+    assert set(np.concatenate([np.atleast_1d(v) for v in df[col].dropna()])) == {4.0}
     # The twelve cables, each ending at its anchor, drawn from the cabin's design position.
     view = r.view()
     strips = last_strips(df, "/world/cables")
@@ -131,3 +134,18 @@ def test_a_tracked_run_is_drawn_on_its_path() -> None:
     np.testing.assert_allclose(drawn, want, rtol=0, atol=1e-9)
     n = len(r.timeseries["time_s"])
     np.testing.assert_allclose(v["cables"][:, :, -1], np.broadcast_to(v["anchors"], (n, 12, 3)), atol=1e-6)
+
+
+def test_a_long_run_draws_its_scene_at_most_max_scene_frames_times(tmp_path, monkeypatch) -> None:
+    r = stewart.suspension(controller="pd", duration=1.0)
+    n = len(r.timeseries["time_s"])
+    monkeypatch.setattr(viz, "MAX_SCENE_FRAMES", 5)
+    path = tmp_path / "s.rrd"
+    viz.save(r, str(path))
+    df = read_back(path)
+    legs = [c for c in columns_of(df, "/world/robot/legs") if "strips" in c.lower()][0]
+    frames = int(df[legs].notna().sum())
+    assert 1 <= frames <= 5 < n, (frames, n)
+    # The time series keep every row.
+    col = [c for c in columns_of(df, "/legs/l1") if "scalars" in c][0]
+    assert int(df[col].notna().sum()) == n

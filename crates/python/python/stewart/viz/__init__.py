@@ -7,7 +7,11 @@ and the centring error as time series. :func:`log_suspension` draws the cabin (r
 moved by the wind, the six legs, the receiver platform (ring 2) with its position and
 orientation errors, and the twelve cables as the elastic catenaries they hang in between
 the cabin and their anchors (:meth:`stewart.SuspensionResult.view`), with the leg
-lengths, the leg forces and the smallest cable tension as time series. Both log to the current
+lengths, the leg forces (tension positive) and the smallest cable tension as time series,
+the receivers' errors in millimetres and degrees against the specification (4 mm, 0.1°)
+and the cabin's motion in metres and degrees, each on axes of its own. The scene of a long
+run is drawn at most 1500 times (every row of the time series is kept), so that a 600 s
+recording opens in seconds. Each leg has one colour everywhere. Both log to the current
 rerun recording, or to ``recording``; :func:`save` writes one to an ``.rrd`` file.
 
 ``python -m stewart.viz DIR`` does the same from the files of a ``stewart climb --out
@@ -173,10 +177,13 @@ def log_suspension(result: SuspensionResult, recording: Any = None) -> None:
     ring1 = view["ring1_joints"] - origin
     ring2 = view["ring2_joints"] - origin
     cables = view["cables"] - origin
-    for k, time in enumerate(np.asarray(ts["time_s"])):
-        rr.set_time("time", duration=float(time), recording=rec)
+    times = np.asarray(ts["time_s"], dtype=float)
+    # The scene at most MAX_SCENE_FRAMES times (a 600 s run at 20 Hz has 12,000 rows):
+    # a long recording opens in seconds; the time series keep every row.
+    stride = max(1, -(-len(times) // MAX_SCENE_FRAMES))
+    for k in range(0, len(times), stride):
+        rr.set_time("time", duration=float(times[k]), recording=rec)
         a, b = ring1[k], ring2[k]
-        e = np.array([ts[f"platform_e{c}_m"][k] for c in "xyz"])
         rr.log("world/robot/cabin", rr.LineStrips3D([np.vstack([a, a[:1]])], colors=[RED], radii=0.02), recording=rec)
         rr.log(
             "world/robot/receiver",
@@ -189,18 +196,45 @@ def log_suspension(result: SuspensionResult, recording: Any = None) -> None:
             rr.LineStrips3D(list(cables[k]), colors=cable_colors, radii=rr.Radius.ui_points(2.0)),
             recording=rec,
         )
-        rr.log("errors/platform_position_m", rr.Scalars(float(np.linalg.norm(e))), recording=rec)
-        rr.log(
-            "errors/platform_orientation_deg",
-            rr.Scalars(float(np.linalg.norm([ts[f"platform_r{c}_deg"][k] for c in "xyz"]))),
-            recording=rec,
-        )
-        d = np.array([ts[f"base_d{c}_m"][k] for c in "xyz"])
-        rr.log("errors/base_position_m", rr.Scalars(float(np.linalg.norm(d))), recording=rec)
-        for i in range(6):
-            rr.log(f"legs/l{i + 1}", rr.Scalars(float(ts[f"l{i + 1}_m"][k])), recording=rec)
-            rr.log(f"forces/f{i + 1}", rr.Scalars(float(ts[f"f{i + 1}_n"][k])), recording=rec)
-        rr.log("cables/min_tension_n", rr.Scalars(float(ts["min_cable_tension_n"][k])), recording=rec)
+    _log_suspension_series(rr, rec, ts, times)
+
+
+# The most times the 3D scene of a suspension run is logged at.
+MAX_SCENE_FRAMES = 1500
+# The specification the receivers are held to (the seed: 4 mm and 0.1°).
+SPEC_MM, SPEC_DEG = 4.0, 0.1
+
+
+def _series(rr: Any, rec: Any, path: str, times: F64, values: Any) -> None:
+    """One scalar series in a single message (every row, fast to log and to load)."""
+    rr.send_columns(
+        path,
+        indexes=[rr.TimeColumn("time", duration=times)],
+        columns=rr.Scalars.columns(scalars=np.asarray(values, dtype=float)),
+        recording=rec,
+    )
+
+
+def _log_suspension_series(rr: Any, rec: Any, ts: Dict[str, Any], times: F64) -> None:
+    """The receivers' errors in mm and degrees with the specification, the cabin's motion
+    in m and degrees, each on its own axes; leg lengths and forces; the smallest tension."""
+
+    def norm(prefix: str, suffix: str) -> Any:
+        return np.linalg.norm(np.stack([np.asarray(ts[f"{prefix}{c}{suffix}"]) for c in "xyz"], -1), axis=1)
+
+    _series(rr, rec, "receiver/position_error_mm", times, 1e3 * norm("platform_e", "_m"))
+    _series(rr, rec, "receiver/orientation_error_deg", times, norm("platform_r", "_deg"))
+    ends = np.array([times[0], times[-1]]) if len(times) else np.array([])
+    _series(rr, rec, "receiver/spec_mm", ends, [SPEC_MM] * len(ends))
+    _series(rr, rec, "receiver/spec_deg", ends, [SPEC_DEG] * len(ends))
+    for name in ["spec_mm", "spec_deg"]:
+        rr.log(f"receiver/{name}", rr.SeriesLines(colors=[[0, 0, 0]], names=["spec"]), static=True, recording=rec)
+    _series(rr, rec, "cabin/offset_m", times, norm("base_d", "_m"))
+    _series(rr, rec, "cabin/rotation_deg", times, norm("base_r", "_deg"))
+    for i in range(6):
+        _series(rr, rec, f"legs/l{i + 1}", times, ts[f"l{i + 1}_m"])
+        _series(rr, rec, f"forces/f{i + 1}", times, ts[f"f{i + 1}_n"])
+    _series(rr, rec, "cables/min_tension_n", times, ts["min_cable_tension_n"])
 
 
 def blueprint(climb: bool) -> Any:
@@ -222,8 +256,24 @@ def blueprint(climb: bool) -> Any:
             views,
             rrb.Vertical(
                 rrb.TimeSeriesView(origin="/legs", name="leg lengths, m"),
-                rrb.TimeSeriesView(origin="/errors", name="errors"),
-                *([] if climb else [rrb.TimeSeriesView(origin="/forces", name="leg forces (tension +), N")]),
+                *(
+                    [rrb.TimeSeriesView(origin="/errors", name="errors")]
+                    if climb
+                    else [
+                        rrb.TimeSeriesView(
+                            origin="/receiver",
+                            contents=["/receiver/position_error_mm", "/receiver/spec_mm"],
+                            name="receivers' position error, mm (spec 4)",
+                        ),
+                        rrb.TimeSeriesView(
+                            origin="/receiver",
+                            contents=["/receiver/orientation_error_deg", "/receiver/spec_deg"],
+                            name="receivers' orientation error, deg (spec 0.1)",
+                        ),
+                        rrb.TimeSeriesView(origin="/cabin", name="cabin's offset m, rotation deg"),
+                        rrb.TimeSeriesView(origin="/forces", name="leg forces (tension +), N"),
+                    ]
+                ),
             ),
             column_shares=[3, 2],
         ),
