@@ -5,9 +5,9 @@
 mod common;
 
 use common::{json_stdout, stewart, toml_file};
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufRead, BufReader, Read, Write};
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, ChildStderr, Command, Stdio};
 use stewart_climb::protocol::{ToController, ToRobot};
 
 const SHORT: &str = "kind = \"straight\"\nlength = 2.5\nradius = 0.2\n";
@@ -16,6 +16,8 @@ const SHORT: &str = "kind = \"straight\"\nlength = 2.5\nradius = 0.2\n";
 struct Server {
     child: Child,
     port: u16,
+    /// The rest of its stderr (after the `listening on` line).
+    err: BufReader<ChildStderr>,
 }
 
 impl Server {
@@ -34,16 +36,23 @@ impl Server {
             .spawn()
             .unwrap();
         let mut first = String::new();
-        BufReader::new(child.stderr.as_mut().unwrap())
-            .read_line(&mut first)
-            .unwrap();
+        let mut err = BufReader::new(child.stderr.take().unwrap());
+        err.read_line(&mut first).unwrap();
         let port = first
             .trim()
             .rsplit(':')
             .next()
             .and_then(|p| p.parse().ok())
             .unwrap_or_else(|| panic!("no port in {first:?}"));
-        Server { child, port }
+        Server { child, port, err }
+    }
+
+    /// Waits for a `--once` server to exit: its exit code and the rest of its stderr.
+    fn exit(&mut self) -> (Option<i32>, String) {
+        let status = self.child.wait().unwrap();
+        let mut rest = String::new();
+        self.err.read_to_string(&mut rest).unwrap();
+        (status.code(), rest)
     }
 
     fn addr(&self) -> String {
@@ -415,4 +424,136 @@ fn a_stuck_ranger_does_not_hide_the_top() {
         .map(|l| l.split(',').nth(c).unwrap().parse::<f64>().unwrap())
         .fold(f64::MIN, f64::max);
     assert!(highest <= 2.5 + 0.05 + 0.0211 + 1e-3, "{highest}");
+}
+
+/// Asserts that a `serve --once` server exited with `code` and one `error:` line naming
+/// `needle` after its session's line.
+fn assert_exit(server: &mut Server, code: i32, needle: &str) {
+    let (got, err) = server.exit();
+    assert_eq!(got, Some(code), "{err}");
+    let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
+    assert_eq!(errors.len(), 1, "{err}");
+    assert!(errors[0].contains(needle), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        err.lines().count() >= 2,
+        "the session's line is written: {err}"
+    );
+}
+
+#[test]
+fn serve_once_exits_0_at_the_goal_1_short_of_it_and_2_for_a_refused_session() {
+    let s = toml_file(SHORT);
+    let mut server = Server::start(&["--once"]);
+    let dir = tempfile::tempdir().unwrap();
+    assert!(robot(&server, s.path(), dir.path(), &[]).status.success());
+    let (code, err) = server.exit();
+    assert_eq!(code, Some(0), "{err}");
+    assert!(!err.contains("error:"), "{err}");
+    for (extra, needle) in [
+        (&["--disconnect-after", "700"][..], "lost_robot"),
+        (&["--clamp-fails", "2"][..], "clamp_failure"),
+    ] {
+        let mut server = Server::start(&["--once"]);
+        let dir = tempfile::tempdir().unwrap();
+        let out = robot(&server, s.path(), dir.path(), extra);
+        assert_eq!(out.status.code(), Some(1), "{extra:?}");
+        assert_exit(&mut server, 1, needle);
+        // The robot's outputs are written all the same.
+        assert!(dir.path().join("summary.json").exists(), "{extra:?}");
+    }
+    // A wrong token, and none: the session is refused, bad input.
+    let token = toml_file("secret-123\n");
+    let wrong = toml_file("secret-456\n");
+    for extra in [
+        &["--token-file", wrong.path().to_str().unwrap()][..],
+        &[][..],
+    ] {
+        let mut server = Server::start(&["--once", "--token-file", token.path().to_str().unwrap()]);
+        let out = robot(&server, s.path(), dir.path(), extra);
+        assert_eq!(out.status.code(), Some(1), "{extra:?}");
+        assert_exit(&mut server, 2, "session refused");
+    }
+}
+
+#[test]
+fn both_clamps_reported_open_mid_move_are_held_closed_and_the_server_exits_1() {
+    // A robot written in the test: the simulated robot, whose frames report both clamps
+    // open from the 5th setpoint on. The controller's interlock refuses the next setpoint;
+    // it holds (both rings commanded closed, no more setpoints) and ends with `interlock`.
+    let structure = stewart_climb::structure::Structure::straight(2.5, 0.2).unwrap();
+    let robot = stewart_climb::Robot::builtin();
+    let cfg = stewart_climb::ClimbConfig::default();
+    let mut sim = stewart_climb::SimRobot::install(&structure, &robot, &cfg).unwrap();
+    let mut server = Server::start(&["--once"]);
+    let stream = std::net::TcpStream::connect(server.addr()).unwrap();
+    let mut w = stream.try_clone().unwrap();
+    let mut r = BufReader::new(stream);
+    let hello = ToController::Hello(Box::new(sim.hello()));
+    writeln!(w, "{}", serde_json::to_string(&hello).unwrap()).unwrap();
+    let (mut setpoints, mut refused_at) = (0, None);
+    let mut after_refusal = Vec::new();
+    let mut line = String::new();
+    let end = loop {
+        line.clear();
+        assert!(r.read_line(&mut line).unwrap() > 0, "closed before the end");
+        let msg: ToRobot = serde_json::from_str(&line).unwrap();
+        if refused_at.is_some() {
+            after_refusal.push(msg.clone());
+        }
+        match &msg {
+            ToRobot::End(e) => break e.clone(),
+            ToRobot::Event(e) if e.message.contains("no ring is confirmed clamped") => {
+                refused_at = Some(setpoints);
+            }
+            ToRobot::Setpoint(_) => setpoints += 1,
+            _ => {}
+        }
+        if let Some(mut f) = sim.handle(&msg) {
+            if setpoints >= 5 {
+                f.clamps = [false, false];
+            }
+            writeln!(
+                w,
+                "{}",
+                serde_json::to_string(&ToController::Frame(f)).unwrap()
+            )
+            .unwrap();
+        }
+    };
+    assert_eq!(end.reason, "interlock");
+    assert!(
+        refused_at.is_some(),
+        "the controller's interlock refused a setpoint"
+    );
+    let closes: Vec<u8> = after_refusal
+        .iter()
+        .filter_map(|m| match m {
+            ToRobot::Clamp(c) if c.close => Some(c.ring.0.number()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(closes, vec![1, 2], "{after_refusal:?}");
+    assert!(!after_refusal
+        .iter()
+        .any(|m| matches!(m, ToRobot::Setpoint(_))));
+    drop(w);
+    assert_exit(&mut server, 1, "interlock");
+}
+
+#[test]
+fn late_ms_beyond_a_minute_is_refused() {
+    let err = common::one_line_error(
+        stewart().args([
+            "climb",
+            "robot",
+            "--connect",
+            "127.0.0.1:9",
+            "--late-ms",
+            "18446744073709551615",
+        ]),
+        2,
+        "--late-ms = 18446744073709551615 must be in 0..=60000",
+    );
+    assert!(!err.is_empty());
 }

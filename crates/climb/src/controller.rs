@@ -204,8 +204,12 @@ struct Run<'s, 'l> {
     link: &'l mut dyn Link,
     guard: Interlock,
     seq: u64,
+    /// The controller's clock: the time of the last setpoint sent (0 at the start). The
+    /// robot's `t` is data, only checked not to go back.
     t: f64,
     clamps: [bool; 2],
+    /// Why the mission stopped, for the hold's log line (`None`: the stop reason's name).
+    stop_why: Option<String>,
     semicycles: usize,
     singular: usize,
     fallbacks: usize,
@@ -234,8 +238,9 @@ impl Controller {
         &self.setup
     }
 
-    /// Runs the mission to its end over `link`; sends `end` and returns why it stopped.
-    /// A failed link ends the run with the error (nothing more can be sent).
+    /// Runs the mission to its end over `link`; holds the robot when it stopped short of
+    /// its goal, sends `end` and returns why it stopped. A failed link ends the run with
+    /// the error (nothing more can be sent).
     pub fn run(&self, link: &mut dyn Link) -> Result<StopReason, LinkError> {
         let s = &self.setup;
         let mut planner = Planner::for_setup(s).map_err(|e| {
@@ -256,6 +261,7 @@ impl Controller {
             seq: 0,
             t: 0.0,
             clamps: [true, true],
+            stop_why: None,
             semicycles: 0,
             singular: 0,
             fallbacks: 0,
@@ -270,23 +276,46 @@ impl Controller {
             Ok(r) | Err(Halt::Stop(r)) => r,
             Err(Halt::Link(e)) => return Err(e),
         };
-        let end = End {
-            reason: reason.as_str().into(),
-            semicycles: run.semicycles,
-            singular: run.singular,
-            fallbacks: run.fallbacks,
-            fk_failures: planner.fk_failures,
-            max_condition: run.max_condition,
-            turned_rad: run.turned,
-            climb_time: run.climb_time,
-            recoveries: run.recoveries,
-        };
-        run.link.send(&ToRobot::End(end))?;
-        Ok(reason)
+        match run.hold_and_end(reason, planner.fk_failures) {
+            Ok(()) | Err(Halt::Stop(_)) => Ok(reason),
+            Err(Halt::Link(e)) => Err(e),
+        }
     }
 }
 
 impl Run<'_, '_> {
+    /// The one way a mission ends: short of its goal, the robot is held first (every ring
+    /// not confirmed closed commanded closed, no more setpoints: the legs stay where they
+    /// were last commanded), then `end` names the stop.
+    fn hold_and_end(&mut self, reason: StopReason, fk_failures: usize) -> Result<(), Halt> {
+        if !reason.is_goal() {
+            let why = self
+                .stop_why
+                .take()
+                .unwrap_or_else(|| reason.as_str().to_string());
+            self.hold(&why)?;
+        }
+        let end = End {
+            reason: reason.as_str().into(),
+            semicycles: self.semicycles,
+            singular: self.singular,
+            fallbacks: self.fallbacks,
+            fk_failures,
+            max_condition: self.max_condition,
+            turned_rad: self.turned,
+            climb_time: self.climb_time,
+            recoveries: self.recoveries,
+        };
+        self.link.send(&ToRobot::End(end))?;
+        Ok(())
+    }
+
+    /// A stop of the mission for `reason`; `why` goes into the hold's log line.
+    fn stop(&mut self, reason: StopReason, why: impl Into<String>) -> Halt {
+        self.stop_why = Some(why.into());
+        Halt::Stop(reason)
+    }
+
     fn next_seq(&mut self) -> u64 {
         self.seq += 1;
         self.seq
@@ -307,32 +336,33 @@ impl Run<'_, '_> {
     fn request(&mut self, msg: ToRobot) -> Result<Frame, Halt> {
         if let Verdict::Refuse(why) = self.guard.check(&msg) {
             self.log(format!("interlock: {why}"))?;
-            return Err(Halt::Stop(StopReason::Interlock));
+            return Err(self.stop(StopReason::Interlock, format!("interlock: {why}")));
         }
         for _ in 0..=RETRIES {
             if let Some(f) = self.link.send(&msg)? {
-                self.accept(&f);
+                if let Verdict::Refuse(why) = self.accept(&f) {
+                    self.log(format!("a faulty frame: {why}"))?;
+                    return Err(self.stop(StopReason::LostRobot, why));
+                }
                 if f.faults.iter().any(|x| x == "interlock") {
                     self.log("the robot's interlock refused a message".into())?;
-                    self.hold("interlock")?;
-                    return Err(Halt::Stop(StopReason::Interlock));
+                    return Err(self.stop(StopReason::Interlock, "interlock"));
                 }
                 return Ok(f);
             }
         }
-        self.hold("no frame within the timeout")?;
-        Err(Halt::Stop(StopReason::LostRobot))
+        Err(self.stop(StopReason::LostRobot, "no frame within the timeout"))
     }
 
-    fn accept(&mut self, f: &Frame) {
-        self.t = f.t;
+    /// Takes in a frame; a refusal when its time is not that of a clock (it went back).
+    fn accept(&mut self, f: &Frame) -> Verdict {
         self.clamps = f.clamps;
-        self.guard.observe(f);
         self.faults.clone_from(&f.faults);
+        self.guard.observe(f)
     }
 
-    /// Hold: both clamps closed, the legs where they were last commanded. Best effort: the
-    /// robot may not answer.
+    /// Hold: every ring not confirmed closed commanded closed, no more setpoints (the legs
+    /// stay where they were last commanded). Best effort: the robot may not answer.
     fn hold(&mut self, why: &str) -> Result<(), Halt> {
         self.log(format!("hold: {why}"))?;
         for ring in [Ring::One, Ring::Two] {
@@ -345,7 +375,8 @@ impl Run<'_, '_> {
                 });
                 let _ = self.guard.check(&m);
                 if let Some(f) = self.link.send(&m)? {
-                    self.accept(&f);
+                    // Holding already: a faulty clock changes nothing.
+                    let _ = self.accept(&f);
                 }
             }
         }
@@ -364,8 +395,10 @@ impl Run<'_, '_> {
             Some(r) => f.ranges.is_some_and(|x| x.ring.0 == r),
         };
         if !ranges_ok || (encoders && f.encoders.is_none()) {
-            self.hold("a frame without the readings asked for")?;
-            return Err(Halt::Stop(StopReason::LostRobot));
+            return Err(self.stop(
+                StopReason::LostRobot,
+                "a frame without the readings asked for",
+            ));
         }
         Ok(f)
     }
@@ -378,12 +411,12 @@ impl Run<'_, '_> {
             close,
         }))?;
         if f.clamps[ring_index(ring)] != close {
-            self.hold(&format!(
+            let why = format!(
                 "ring {} did not {}",
                 ring.number(),
                 if close { "clamp" } else { "release" }
-            ))?;
-            return Err(Halt::Stop(StopReason::ClampFailure));
+            );
+            return Err(self.stop(StopReason::ClampFailure, why));
         }
         Ok(())
     }
@@ -407,13 +440,16 @@ impl Run<'_, '_> {
         via: bool,
     ) -> Result<Frame, Halt> {
         let seq = self.next_seq();
-        self.request(ToRobot::Setpoint(Setpoint {
+        let f = self.request(ToRobot::Setpoint(Setpoint {
             seq,
             t,
             lengths,
             last,
             via,
-        }))
+        }))?;
+        // The controller's clock: the time it planned, whatever the robot's clock reads.
+        self.t = t;
+        Ok(f)
     }
 
     /// The jerk limit the moves keep to (none for trapezoids).
@@ -619,13 +655,11 @@ impl Run<'_, '_> {
                 match c {
                     OperatorCommand::Abort => {
                         self.log("operator: abort".into())?;
-                        self.hold("abort")?;
-                        return Ok(StopReason::Aborted);
+                        return Err(self.stop(StopReason::Aborted, "abort"));
                     }
                     OperatorCommand::Hold => {
                         self.log("operator: hold".into())?;
-                        self.hold("operator")?;
-                        return Ok(StopReason::Held);
+                        return Err(self.stop(StopReason::Held, "operator"));
                     }
                     OperatorCommand::Turn { deg } => {
                         self.log(format!("operator: turn by {deg:.1}°"))?;
@@ -771,8 +805,7 @@ impl Run<'_, '_> {
                                 self.log(format!(
                                 "ring 2 cannot step back below the end of the structure ({r:?})"
                             ))?;
-                                self.hold("top")?;
-                                return Ok(stop_for(Some(r)));
+                                return Err(self.stop(stop_for(Some(r)), "top"));
                             }
                             Plan::Refuse(r) => {
                                 if r == Refusal::Singular {

@@ -7,7 +7,9 @@
 //!   way (commanded and confirmed states differ);
 //! * setpoints are finite, within the stroke, and their finite differences within the
 //!   drive's velocity and acceleration limits (and the jerk limit when one is set); time
-//!   never goes back, and lengths change only with time.
+//!   never goes back, and lengths change only with time. Setpoint times are the
+//!   controller's clock (0 at the start, the legs at rest); the robot's `t` is data, only
+//!   checked never to go back ([`Interlock::observe`]).
 //!
 //! ```
 //! use stewart_climb::interlock::{Interlock, Verdict};
@@ -49,7 +51,11 @@ pub struct Interlock {
     commanded: [f64; 6],
     velocity: [f64; 6],
     acceleration: [f64; 6],
-    t: Option<f64>,
+    /// The time of the last setpoint let through, on the controller's clock (0 at the
+    /// start, the legs then at rest).
+    t: f64,
+    /// The robot's time in the last frame (its own clock: only checked not to go back).
+    robot_t: Option<f64>,
     confirmed: [bool; 2],
     closing: [bool; 2],
 }
@@ -72,7 +78,8 @@ impl Interlock {
             commanded: lengths,
             velocity: [0.0; 6],
             acceleration: [0.0; 6],
-            t: None,
+            t: 0.0,
+            robot_t: None,
             confirmed: [true, true],
             closing: [true, true],
         }
@@ -88,15 +95,24 @@ impl Interlock {
         self.confirmed
     }
 
-    /// Takes in a frame from the robot: the confirmed clamp states and the time.
-    pub fn observe(&mut self, f: &Frame) {
+    /// Takes in a frame from the robot: the confirmed clamp states, and its time, which is
+    /// data: the setpoints run on the controller's clock, and the robot's `t` is only
+    /// checked not to go back (any offset, drift or jitter of a clock that never runs
+    /// backwards passes). A `t` that is not finite or earlier than the last frame's is
+    /// refused (the clamp states are taken all the same).
+    pub fn observe(&mut self, f: &Frame) -> Verdict {
         self.confirmed = f.clamps;
-        if f.t.is_finite() && self.t.is_none_or(|t| f.t > t) {
-            self.t = Some(f.t);
-            // Time passed without a setpoint: the legs stood still.
-            self.velocity = [0.0; 6];
-            self.acceleration = [0.0; 6];
+        if !f.t.is_finite() {
+            return Verdict::Refuse(format!("the robot's clock reads t = {}", f.t));
         }
+        if let Some(t0) = self.robot_t.filter(|t0| f.t < *t0) {
+            return Verdict::Refuse(format!(
+                "the robot's clock went back from t = {t0} s to t = {} s",
+                f.t
+            ));
+        }
+        self.robot_t = Some(f.t);
+        Verdict::Pass
     }
 
     /// Checks `msg`; when it passes, the state advances as if it was sent.
@@ -139,7 +155,7 @@ impl Interlock {
             }
         }
         let moves = lengths != &self.commanded;
-        let dt = self.t.map_or(f64::INFINITY, |t0| t - t0);
+        let dt = t - self.t;
         if dt < 0.0 || (dt == 0.0 && moves) {
             return Verdict::Refuse(format!("setpoint time {t} goes back or stands still"));
         }
@@ -209,7 +225,7 @@ impl Interlock {
         self.commanded = *lengths;
         self.velocity = v;
         self.acceleration = a;
-        self.t = Some(t);
+        self.t = t;
         Verdict::Pass
     }
 }

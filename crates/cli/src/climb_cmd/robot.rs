@@ -35,7 +35,7 @@ pub struct RobotArgs {
     /// Probability that a frame is sent late (after --late-ms).
     #[arg(long, default_value_t = 0.0)]
     late_frames: f64,
-    /// Delay of a late frame, ms.
+    /// Delay of a late frame, ms (at most 60000).
     #[arg(long, default_value_t = 100)]
     late_ms: u64,
     /// Close the connection after this many frames.
@@ -130,9 +130,19 @@ fn faults(a: &RobotArgs) -> CliResult<Faults> {
     })
 }
 
+/// The longest delay of a late frame, ms (`--late-ms`): a minute, far beyond any frame
+/// timeout worth testing, and short enough that the robot always ends.
+pub const MAX_LATE_MS: u64 = 60_000;
+
 /// Runs `stewart climb robot`.
 pub fn run(a: &RobotArgs) -> CliResult {
     check_connect_address("--connect", &a.connect)?;
+    if a.late_ms > MAX_LATE_MS {
+        return Err(CliError::input(format!(
+            "--late-ms = {} must be in 0..={MAX_LATE_MS}",
+            a.late_ms
+        )));
+    }
     let drop = probability("drop-frames", a.drop_frames)?;
     let dup = probability("duplicate-frames", a.duplicate_frames)?;
     let late = probability("late-frames", a.late_frames)?;

@@ -14,6 +14,7 @@ use stewart_climb::controller::{Controller, Link, LinkError};
 use stewart_climb::protocol::{
     Frame, OperatorCommand, Reject, ToController, ToRobot, Welcome, PROTOCOL,
 };
+use stewart_climb::StopReason;
 
 /// Arguments of `stewart climb serve`.
 #[derive(clap::Args, Debug)]
@@ -29,7 +30,9 @@ pub struct ServeArgs {
     /// that is not loopback).
     #[arg(long)]
     token_file: Option<PathBuf>,
-    /// Serve one robot and exit.
+    /// Serve one robot and exit: 0 when its mission reached its goal, 1 when it stopped
+    /// short of it (or the session failed), 2 when the session was refused at its start (a
+    /// wrong token, an invalid hello).
     #[arg(long)]
     once: bool,
     /// Frame timeout, ms: a request unanswered this long is sent again, then the robot is
@@ -93,11 +96,39 @@ pub fn run(a: &ServeArgs) -> CliResult {
         };
         let rx = spawn_reader(read)?;
         let mut w = stream;
-        let line = session(rx, &mut w, token.as_deref(), timeout);
+        let (line, outcome) = session(rx, &mut w, token.as_deref(), timeout);
         note(&format!("{peer}: {line}"));
         let _ = w.shutdown(std::net::Shutdown::Both);
         if a.once {
-            return Ok(());
+            return outcome.result();
+        }
+    }
+}
+
+/// How a session ended.
+#[derive(Debug)]
+enum Outcome {
+    /// The mission ended, at its goal or short of it.
+    Ended(StopReason),
+    /// The session was refused at its start (a wrong token, an invalid hello): bad input.
+    Refused(String),
+    /// The robot left or the link failed, before or during the mission (the `error:`
+    /// line's message).
+    Failed(String),
+}
+
+impl Outcome {
+    /// The result of `serve --once`: a mission that stopped short of its goal is a run
+    /// that failed (exit code 1), a refused session bad input (exit code 2).
+    fn result(self) -> CliResult {
+        match self {
+            Outcome::Ended(r) if r.is_goal() => Ok(()),
+            Outcome::Ended(r) => Err(CliError::compute(format!(
+                "the mission stopped short of its goal: {}",
+                r.as_str()
+            ))),
+            Outcome::Refused(m) => Err(CliError::input(format!("session refused: {m}"))),
+            Outcome::Failed(m) => Err(CliError::compute(m)),
         }
     }
 }
@@ -111,7 +142,7 @@ fn serve_stdio(token: Option<&str>, timeout: Duration) -> CliResult {
     };
     out.flush().map_err(output::stdout_error)?;
     let rx = spawn_reader(std::io::stdin())?;
-    let line = session(rx, &mut out, token, timeout);
+    let (line, _) = session(rx, &mut out, token, timeout);
     note(&line);
     match out.failed {
         Some(e) => Err(output::stdout_error(e)),
@@ -156,13 +187,14 @@ fn note(line: &str) {
     let _ = writeln!(e, "{line}");
 }
 
-/// One robot, from its first line to the end of its mission; returns a line for the log.
+/// One robot, from its first line to the end of its mission; returns a line for the log
+/// and how it ended.
 fn session(
     rx: Receiver<Incoming>,
     w: &mut dyn Write,
     token: Option<&str>,
     timeout: Duration,
-) -> String {
+) -> (String, Outcome) {
     let reject = |w: &mut dyn Write, message: String| {
         let _ = send_line(
             w,
@@ -171,15 +203,21 @@ fn session(
                 fatal: true,
             }),
         );
-        format!("refused: {message}")
+        (format!("refused: {message}"), Outcome::Refused(message))
+    };
+    let failed = |m: String| {
+        (
+            m.clone(),
+            Outcome::Failed(format!("the session failed: {m}")),
+        )
     };
     let mut authed = token.is_none();
     let hello = loop {
         let line = match rx.recv_timeout(Duration::from_secs(60)) {
             Ok(Incoming::Line(l)) => l,
             Ok(Incoming::Oversized) => return reject(w, "message longer than the limit".into()),
-            Ok(Incoming::Eof) | Err(_) => return "closed before hello".into(),
-            Ok(Incoming::Failed(e)) => return format!("read failed: {e}"),
+            Ok(Incoming::Eof) | Err(_) => return failed("closed before hello".into()),
+            Ok(Incoming::Failed(e)) => return failed(format!("read failed: {e}")),
         };
         if line.trim().is_empty() {
             continue;
@@ -220,7 +258,7 @@ fn session(
     )
     .is_err()
     {
-        return "closed".into();
+        return failed("closed".into());
     }
     let controller = Controller::new(setup, lengths);
     let mut link = WireLink {
@@ -253,8 +291,17 @@ fn session(
         work.len()
     );
     match outcome {
-        Ok(reason) => format!("{}; {figures}", reason.as_str()),
-        Err(e) => format!("{e}; {figures}"),
+        Ok(reason) => (
+            format!("{}; {figures}", reason.as_str()),
+            Outcome::Ended(reason),
+        ),
+        Err(e) => (
+            format!("{e}; {figures}"),
+            Outcome::Failed(format!(
+                "the mission stopped short of its goal: {} ({e})",
+                StopReason::LostRobot.as_str()
+            )),
+        ),
     }
 }
 
