@@ -605,3 +605,37 @@ fn a_cable_without_a_span_and_a_centre_of_pressure_off_its_body_are_bad_input() 
         "car.center_of_pressure[2] = 100000 must be a finite number in [-100, 100] m",
     );
 }
+
+#[test]
+fn a_token_file_is_a_small_regular_file() {
+    // /dev/zero never ends; a token past 4 KiB is no token: both refused at once, exit 2.
+    one_line_error(
+        stewart().args([
+            "climb",
+            "serve",
+            "--listen",
+            "127.0.0.1:0",
+            "--once",
+            "--token-file",
+            "/dev/zero",
+        ]),
+        2,
+        "--token-file: /dev/zero: not a regular file",
+    );
+    let big = toml_file(&"x".repeat(5000));
+    let err = one_line_error(
+        stewart()
+            .args([
+                "climb",
+                "serve",
+                "--listen",
+                "127.0.0.1:0",
+                "--once",
+                "--token-file",
+            ])
+            .arg(big.path()),
+        2,
+        "larger than the 4096-byte limit of a token file",
+    );
+    assert!(err.starts_with("error: --token-file: "), "{err}");
+}

@@ -16,6 +16,9 @@ use stewart_climb::protocol::{
 };
 use stewart_climb::StopReason;
 
+/// The largest token file read, bytes: a token is a secret of a few dozen characters.
+const MAX_TOKEN_BYTES: u64 = 4096;
+
 /// Arguments of `stewart climb serve`.
 #[derive(clap::Args, Debug)]
 #[command(group(clap::ArgGroup::new("transport").required(true).args(["listen", "stdio"])))]
@@ -52,9 +55,10 @@ pub fn run(a: &ServeArgs) -> CliResult {
     let token = match &a.token_file {
         None => None,
         Some(p) => {
-            let t = std::fs::read_to_string(p).map_err(|e| {
-                CliError::input(format!("{}: cannot read the token: {e}", p.display()))
-            })?;
+            // A regular file of at most MAX_TOKEN_BYTES: not a FIFO, a device or /dev/zero.
+            let t =
+                stewart_formats::text::read_regular_text_capped(p, MAX_TOKEN_BYTES, "a token file")
+                    .map_err(|e| CliError::input(format!("--token-file: {e}")))?;
             let t = t.trim().to_string();
             if t.is_empty() {
                 return Err(CliError::input(format!(
