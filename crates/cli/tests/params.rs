@@ -228,3 +228,70 @@ fn command_line_options_refuse_what_their_declaration_refuses() {
         }
     }
 }
+
+/// Every scalar of the climbing scenario's robot and climb tables that the palm scenario
+/// writes, with its declared range: `(param, table, key)`.
+fn palm_scalars() -> Vec<(Param, String, String)> {
+    let palm = stewart_formats::builtin::CLIMBING[0].text;
+    let mut table = String::new();
+    let mut out = Vec::new();
+    for line in palm.lines() {
+        let line = line.split('#').next().unwrap().trim();
+        if let Some(t) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+            table = t.to_string();
+            continue;
+        }
+        let Some((key, value)) = line.split_once('=') else {
+            continue;
+        };
+        let (key, value) = (key.trim(), value.trim());
+        if value.parse::<f64>().is_err() || table == "structure" {
+            continue;
+        }
+        let field = format!("{table}.{key}");
+        if let Some(p) = stewart_climb::params::ALL.iter().find(|p| p.field == field) {
+            out.push((*p, table.clone(), key.to_string()));
+        }
+    }
+    out
+}
+
+#[test]
+fn the_palm_writes_most_declared_scalars() {
+    // A guard on the class test below: it draws from this list.
+    let n = palm_scalars().len();
+    assert!(n >= 25, "{n} scalars");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    /// A value outside its declared range, in the palm scenario's own table, is refused by
+    /// the file with the field, its line and the range's words.
+    #[test]
+    fn a_value_outside_its_declared_range_is_refused_by_the_file(
+        (k, v) in (0..palm_scalars().len()).prop_flat_map(|k| {
+            let p = palm_scalars()[k].0;
+            (Just(k), values(p).prop_filter("outside", move |v| !p.contains(*v)))
+        })
+    ) {
+        let (p, table, key) = &palm_scalars()[k];
+        let palm = stewart_formats::builtin::CLIMBING[0].text;
+        let mut in_table = false;
+        let text: String = palm
+            .lines()
+            .map(|l| {
+                if l.starts_with('[') {
+                    in_table = l.trim() == format!("[{table}]");
+                }
+                let replaced = in_table && l.split('=').next().map(str::trim) == Some(key.as_str());
+                if replaced { format!("{key} = {}", toml_number(v)) } else { l.to_string() }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        let e = stewart_formats::climb::parse(&text, "palm.toml", "palm").map(|_| ()).unwrap_err().to_string();
+        prop_assert!(e.contains(&p.requirement()), "{}.{} = {}: {}", table, key, v, e);
+        prop_assert!(e.starts_with("palm.toml: line "), "{}", e);
+        prop_assert!(e.contains(&format!("{table}.{key}")) || e.contains(key.as_str()), "{}", e);
+    }
+}
