@@ -86,6 +86,12 @@ pub fn top_readings(p: f64) -> Option<usize> {
     (n.is_finite() && n <= TOP_MAX_READINGS as f64).then(|| (n as usize).max(2))
 }
 
+/// Times a clamp that does not close is opened and closed again before the controller
+/// takes it as failed (a transient failure then passes; a clamp that fails every time
+/// stops the climb with `clamp_failure`, or, for the upper ring at the end of a climbing
+/// semicycle whose rangers see no structure, is the top).
+pub const CLAMP_RETRIES: usize = 2;
+
 /// Times a request is sent again when its frame does not come before the controller holds.
 pub const RETRIES: usize = 3;
 
@@ -221,6 +227,11 @@ struct Run<'s, 'l> {
     /// the forward kinematics of the encoder lengths (the clamped ring stays where it is).
     world: [Isometry3<f64>; 2],
     faults: Vec<String>,
+    /// Per ring and ranger: whether its last reading was a fault (not finite, or outside
+    /// the rangers' `[min_range, max_range]`), so that a run of faults is logged once.
+    range_fault: [[bool; 3]; 2],
+    /// Runs of range faults seen, all rangers together.
+    range_faults: usize,
 }
 
 impl Controller {
@@ -271,6 +282,8 @@ impl Controller {
             climb_time: None,
             world: [Isometry3::identity(), s.start],
             faults: Vec::new(),
+            range_fault: [[false; 3]; 2],
+            range_faults: 0,
         };
         let reason = match run.mission(&mut planner) {
             Ok(r) | Err(Halt::Stop(r)) => r,
@@ -403,33 +416,57 @@ impl Run<'_, '_> {
         Ok(f)
     }
 
+    /// Closes or opens `ring`'s clamp; a close that does not take is retried
+    /// ([`CLAMP_RETRIES`]) before the climb stops with `clamp_failure`.
     fn clamp(&mut self, ring: Ring, close: bool) -> Result<(), Halt> {
+        let done = if close {
+            self.try_clamp(ring)?
+        } else {
+            !self.clamp_once(ring, false)?
+        };
+        if !done {
+            let why = if close {
+                format!(
+                    "ring {} did not clamp ({CLAMP_RETRIES} retries)",
+                    ring.number()
+                )
+            } else {
+                format!("ring {} did not release", ring.number())
+            };
+            return Err(self.stop(StopReason::ClampFailure, why));
+        }
+        Ok(())
+    }
+
+    /// Sends one `clamp` request; whether the frame confirms `ring` closed.
+    fn clamp_once(&mut self, ring: Ring, close: bool) -> Result<bool, Halt> {
         let seq = self.next_seq();
         let f = self.request(ToRobot::Clamp(Clamp {
             seq,
             ring: RingId(ring),
             close,
         }))?;
-        if f.clamps[ring_index(ring)] != close {
-            let why = format!(
-                "ring {} did not {}",
-                ring.number(),
-                if close { "clamp" } else { "release" }
-            );
-            return Err(self.stop(StopReason::ClampFailure, why));
-        }
-        Ok(())
+        Ok(f.clamps[ring_index(ring)])
     }
 
-    /// Closes `ring`'s clamp; `false` (and no hold) when it does not close.
+    /// Closes `ring`'s clamp, opening it and closing it again up to [`CLAMP_RETRIES`] times
+    /// when it does not close; `false` (and no hold) when it never closed.
     fn try_clamp(&mut self, ring: Ring) -> Result<bool, Halt> {
-        let seq = self.next_seq();
-        let f = self.request(ToRobot::Clamp(Clamp {
-            seq,
-            ring: RingId(ring),
-            close: true,
-        }))?;
-        Ok(f.clamps[ring_index(ring)])
+        for retry in 0..=CLAMP_RETRIES {
+            if retry > 0 {
+                self.log(format!(
+                    "ring {}: the clamp did not close; opening it and closing it again (retry {retry} of {CLAMP_RETRIES})",
+                    ring.number()
+                ))?;
+                if self.clamp_once(ring, false)? {
+                    return Ok(false);
+                }
+            }
+            if self.clamp_once(ring, true)? {
+                return Ok(true);
+            }
+        }
+        Ok(false)
     }
 
     fn setpoint(
@@ -596,12 +633,57 @@ impl Run<'_, '_> {
         }
     }
 
-    fn echoes(f: &Frame) -> [Echo; 3] {
-        let d = f.ranges.map_or([None; 3], |r| r.d);
-        d.map(|x| match x {
-            Some(v) if v.is_finite() => Echo::Range(v),
-            _ => Echo::Lost(LostEcho::Dropout),
-        })
+    /// The echoes of a frame's ranges. A reading that is not finite or lies outside the
+    /// rangers' `[min_range, max_range]` is a fault, taken as a lost echo (the correction
+    /// falls back, the top is found as without it); each run of faults of a ranger is
+    /// logged once and counted.
+    fn echoes(&mut self, f: &Frame) -> Result<[Echo; 3], Halt> {
+        let mut out = [Echo::Lost(LostEcho::Dropout); 3];
+        let Some(r) = f.ranges else {
+            return Ok(out);
+        };
+        let (lo, hi) = (self.s.rangers.min_range, self.s.rangers.max_range);
+        let ring = r.ring.0;
+        for (k, d) in r.d.iter().enumerate() {
+            let Some(v) = *d else { continue };
+            let fault = &mut self.range_fault[ring_index(ring)][k];
+            if v.is_finite() && (lo..=hi).contains(&v) {
+                *fault = false;
+                out[k] = Echo::Range(v);
+            } else if !*fault {
+                *fault = true;
+                self.range_faults += 1;
+                self.log(format!(
+                    "ring {} ranger {}: implausible range {v:e} m, outside [{lo}, {hi}] m: taken as a lost echo (range fault {})",
+                    ring.number(),
+                    k + 1,
+                    self.range_faults
+                ))?;
+            }
+        }
+        Ok(out)
+    }
+
+    /// Ring 2's clamp did not close at the end of a climbing semicycle (after its
+    /// retries): the top when at most one of its rangers finds the structure (the rangers'
+    /// evidence of the top), else a stop with `clamp_failure`.
+    fn clamp_failed_top(&mut self, steps: usize, semicycle: usize) -> Result<(), Halt> {
+        let f = self.sample(Some(Ring::Two), false)?;
+        let echoes = self.echoes(&f)?;
+        let n = echo_count(&echoes);
+        if n > 1 {
+            self.log(format!(
+                "ring 2's clamp does not close at step {steps} of semicycle {semicycle} ({CLAMP_RETRIES} retries) while {n} of its rangers find the structure: not the top"
+            ))?;
+            return Err(self.stop(
+                StopReason::ClampFailure,
+                format!("ring 2 did not clamp ({CLAMP_RETRIES} retries)"),
+            ));
+        }
+        self.log(format!(
+            "top: ring 2's clamp does not close at step {steps} of semicycle {semicycle} ({CLAMP_RETRIES} retries) and {n} of its rangers find the structure; stepping back down"
+        ))?;
+        Ok(())
     }
 
     fn estimate(
@@ -695,7 +777,7 @@ impl Run<'_, '_> {
             }
             let direction = phase.direction();
             let f = self.sample(Some(clamped), true)?;
-            let clamped_echoes = Self::echoes(&f);
+            let clamped_echoes = self.echoes(&f)?;
             let c = planner.begin_semicycle(moving, &clamped_echoes);
             if c.method != CorrectionMethod::ThreePoints {
                 self.fallbacks += 1;
@@ -752,7 +834,7 @@ impl Run<'_, '_> {
                             finished_phase = true;
                             break;
                         }
-                        let mut echoes = Self::echoes(&f);
+                        let mut echoes = self.echoes(&f)?;
                         // The top, from the rangers alone: the upper ring has stepped up and at
                         // most one of its three rangers finds the structure in `top_readings`
                         // readings in a row (too many for random dropouts; at most one, so that
@@ -765,7 +847,7 @@ impl Run<'_, '_> {
                             let mut k = 1;
                             while k < n {
                                 let f = self.sample(Some(moving), false)?;
-                                echoes = Self::echoes(&f);
+                                echoes = self.echoes(&f)?;
                                 if echo_count(&echoes) > 1 {
                                     break;
                                 }
@@ -910,13 +992,14 @@ impl Run<'_, '_> {
                             }
                             touched = self.faults.iter().any(|x| x == "collision");
                             let f = self.sample(Some(moving), true)?;
+                            let next_echoes = self.echoes(&f)?;
                             // The readings that end the phase stop the legs at this step's end:
                             // the upper ring's rangers losing the structure (the top, confirmed
                             // at rest), or a step planned to bring ring 1 to its starting height
                             // (the foot, by dead reckoning).
                             let ends = (phase == Phase::Up
                                 && moving == Ring::Two
-                                && echo_count(&Self::echoes(&f)) <= 1)
+                                && echo_count(&next_echoes) <= 1)
                                 || (phase == Phase::Down
                                     && moving == Ring::One
                                     && ((ground0.is_none()
@@ -938,7 +1021,6 @@ impl Run<'_, '_> {
                                 let from: [f64; 6] =
                                     std::array::from_fn(|i| enc[i] + (step.lengths[i] - cmd[i]));
                                 let est = self.estimate(planner, &from, &mut fk_in_a_row)?;
-                                let next_echoes = Self::echoes(&f);
                                 if fk_in_a_row < FK_FAILURES_IN_A_ROW {
                                     match planner.plan(&est, &next_echoes, direction, 0.0) {
                                         Plan::Step(n) => {
@@ -1081,8 +1163,10 @@ impl Run<'_, '_> {
                     }
                 }
                 // The upper ring clamps where the climb left it; a clamp that does not close
-                // there (the structure ends within the rangers' cone of the ring's plane) is
-                // the top too: step back down and clamp again (a second failure stops).
+                // there, after its retries, while at most one of the ring's rangers finds
+                // the structure, is the top too: step back down and clamp again (a second
+                // failure stops). With the rangers still seeing the structure it is a
+                // clamp failure.
                 if phase == Phase::Up
                     && moving == Ring::Two
                     && steps > 0
@@ -1092,9 +1176,7 @@ impl Run<'_, '_> {
                     clamp_checked = true;
                     // Open again what did not close, so that the legs may move.
                     self.clamp(Ring::Two, false)?;
-                    self.log(format!(
-                    "top: ring 2's clamp does not close at step {steps} of semicycle {semicycle}; stepping back down"
-                ))?;
+                    self.clamp_failed_top(steps, semicycle)?;
                     retreat = TOP_RETREAT_STEPS;
                     finished_phase = false;
                     continue;

@@ -639,9 +639,11 @@ pub fn turned(robot: &Robot, deg: f64) -> Result<Robot, ClimbError> {
     Ok(r)
 }
 
-/// Whether a climb passes, and why not: the [`Trial::reason`] of a climb that ran.
+/// Whether a climb passes, and why not: the [`Trial::reason`] of a climb that ran. It
+/// passes only when it ended at its goal: a climb that came within `top_margin` of the end
+/// but stopped there (a clamp that does not close on a thin stretch: `clamp_failure`) fails.
 pub fn judge(s: &Summary) -> Result<(), &'static str> {
-    if !s.reached_top {
+    if !s.reached_top || !s.stop_reason.is_goal() {
         Err(s.stop_reason.as_str())
     } else if s.stroke_violations > 0 {
         Err("stroke_violations")

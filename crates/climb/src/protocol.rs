@@ -99,6 +99,12 @@ impl WirePose {
     }
 }
 
+/// The rangers' blind zone a `hello` without `robot.ranger_min_range` has, m.
+pub const DEFAULT_RANGER_MIN_RANGE: f64 = 0.0;
+/// The rangers' maximum range a `hello` without `robot.ranger_max_range` has, m: the top of
+/// the declared range of `sensors.max_range` ([`crate::params::SENSOR_MAX_RANGE`]).
+pub const DEFAULT_RANGER_MAX_RANGE: f64 = 20.0;
+
 /// The robot as the controller needs to know it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -120,6 +126,14 @@ pub struct RobotSpec {
     /// structure ([`crate::controller::top_readings`]); absent: 0.02, the built-in rangers'.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ranger_lost_echo_probability: Option<f64>,
+    /// The rangers' blind zone, m: a reading below it is a fault, taken as a lost echo;
+    /// absent: [`DEFAULT_RANGER_MIN_RANGE`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ranger_min_range: Option<f64>,
+    /// The rangers' maximum range, m: a reading beyond it is a fault, taken as a lost echo;
+    /// absent: [`DEFAULT_RANGER_MAX_RANGE`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ranger_max_range: Option<f64>,
     /// Largest actuator speed, m/s.
     pub max_velocity: f64,
     /// Largest actuator acceleration, m/s².
@@ -608,6 +622,8 @@ impl RobotSpec {
             ranger_mount_radius: rangers.mount_radius,
             ranger_azimuths_deg: rangers.azimuths_deg,
             ranger_lost_echo_probability: Some(rangers.lost_echo_probability),
+            ranger_min_range: Some(rangers.min_range),
+            ranger_max_range: Some(rangers.max_range),
             max_velocity: drive.max_velocity,
             max_acceleration: drive.max_acceleration,
             max_jerk: drive.max_jerk,
@@ -741,11 +757,31 @@ fn check_ranges(r: &RobotSpec, m: &MissionSpec) -> Result<(), String> {
     if let Some(d) = m.min_delta {
         checks.push((CLIMB_MIN_DELTA, "mission.min_delta".into(), d));
     }
+    if let Some(d) = r.ranger_min_range {
+        checks.push((SENSOR_MIN_RANGE, "robot.ranger_min_range".into(), d));
+    }
+    if let Some(d) = r.ranger_max_range {
+        checks.push((SENSOR_MAX_RANGE, "robot.ranger_max_range".into(), d));
+    }
     for (p, field, v) in checks {
         p.check_as(&format!("hello.{field}"), v)
             .map_err(|e| e.to_string())?;
     }
+    let (lo, hi) = ranger_range(r);
+    if hi <= lo {
+        return Err(format!(
+            "hello.robot.ranger_max_range = {hi} must be > robot.ranger_min_range = {lo}"
+        ));
+    }
     Ok(())
+}
+
+/// The rangers' `[min, max]` range of a `hello`, the defaults for the fields left out.
+fn ranger_range(r: &RobotSpec) -> (f64, f64) {
+    (
+        r.ranger_min_range.unwrap_or(DEFAULT_RANGER_MIN_RANGE),
+        r.ranger_max_range.unwrap_or(DEFAULT_RANGER_MAX_RANGE),
+    )
 }
 
 impl Hello {
@@ -772,13 +808,14 @@ impl Hello {
             universal_deg: r.joint_limits_deg[0],
             spherical_deg: r.joint_limits_deg[1],
         };
+        let (min_range, max_range) = ranger_range(r);
         let rangers = Rangers {
             mount_radius: r.ranger_mount_radius,
             azimuths_deg: r.ranger_azimuths_deg,
             noise_sigma: 0.0,
             resolution: 0.0,
-            min_range: 0.0,
-            max_range: f64::MAX,
+            min_range,
+            max_range,
             beam_half_angle_deg: 0.0,
             ground: false,
             ground_max_range: 5.0,
@@ -799,6 +836,8 @@ impl Hello {
         robot.joints = joints;
         robot.rangers.mount_radius = rangers.mount_radius;
         robot.rangers.azimuths_deg = rangers.azimuths_deg;
+        robot.rangers.min_range = rangers.min_range;
+        robot.rangers.max_range = rangers.max_range;
         robot.ring.inner_radius = robot.ring.inner_radius.min(rangers.mount_radius);
         robot.drive = drive;
         robot.validate().map_err(|e| format!("hello.robot: {e}"))?;
