@@ -52,6 +52,9 @@ struct Shared {
     table: &'static str,
     key: &'static str,
     set: fn(&mut Hello, f64),
+    /// Whether a value inside the range can still be refused by a relation to another
+    /// field (`min_range` below `max_range`): then only the two verdicts must agree.
+    related: bool,
 }
 
 fn shared() -> Vec<Shared> {
@@ -61,42 +64,63 @@ fn shared() -> Vec<Shared> {
             table: "drive",
             key: "max_velocity",
             set: |h, v| h.robot.max_velocity = v,
+            related: false,
         },
         Shared {
             param: DRIVE_MAX_ACCELERATION,
             table: "drive",
             key: "max_acceleration",
             set: |h, v| h.robot.max_acceleration = v,
+            related: false,
         },
         Shared {
             param: DRIVE_MAX_JERK,
             table: "drive",
             key: "max_jerk",
             set: |h, v| h.robot.max_jerk = v,
+            related: false,
         },
         Shared {
             param: DRIVE_CLAMP_SWAP_S,
             table: "drive",
             key: "clamp_swap_s",
             set: |h, v| h.robot.clamp_swap_s = v,
+            related: false,
         },
         Shared {
             param: SENSOR_LOST_ECHO_PROBABILITY,
             table: "sensors",
             key: "lost_echo_probability",
             set: |h, v| h.robot.ranger_lost_echo_probability = Some(v),
+            related: false,
+        },
+        Shared {
+            param: SENSOR_MIN_RANGE,
+            table: "sensors",
+            key: "min_range",
+            set: |h, v| h.robot.ranger_min_range = Some(v),
+            related: true,
+        },
+        Shared {
+            param: SENSOR_MAX_RANGE,
+            table: "sensors",
+            key: "max_range",
+            set: |h, v| h.robot.ranger_max_range = Some(v),
+            related: true,
         },
         Shared {
             param: CLIMB_TURN_DEG,
             table: "climb",
             key: "turn_deg",
             set: |h, v| h.mission.turn_deg = v,
+            related: false,
         },
         Shared {
             param: CLIMB_REFERENCE_BEND_RADIUS,
             table: "climb",
             key: "reference_bend_radius",
             set: |h, v| h.mission.reference_bend_radius = v,
+            related: false,
         },
     ]
 }
@@ -166,7 +190,7 @@ proptest! {
     /// declared range is refused by both with the range's own words.
     #[test]
     fn the_file_and_the_hello_give_one_verdict(
-        (k, v) in (0..7usize).prop_flat_map(|k| (Just(k), values(shared()[k].param)))
+        (k, v) in (0..shared().len()).prop_flat_map(|k| (Just(k), values(shared()[k].param)))
     ) {
         let s = &shared()[k];
         let file = file_verdict(s, v);
@@ -176,7 +200,7 @@ proptest! {
             let want = s.param.requirement();
             prop_assert!(file.as_ref().unwrap_err().contains(&want), "{:?}", file);
             prop_assert!(hello.as_ref().unwrap_err().contains(&want), "{:?}", hello);
-        } else {
+        } else if !s.related {
             prop_assert!(file.is_ok(), "{} = {} is in range: {:?}", s.key, v, file);
         }
     }
