@@ -664,24 +664,20 @@ impl Run<'_, '_> {
         Ok(out)
     }
 
-    /// Ring 2's clamp did not close at the end of a climbing semicycle (after its
-    /// retries): the top when at most one of its rangers finds the structure (the rangers'
-    /// evidence of the top), else a stop with `clamp_failure`.
+    /// Ring 2's clamp did not close at the end of a climbing semicycle, after its retries:
+    /// the ring is at the end of the structure; the climb steps back down and clamps there
+    /// (a second failure stops with `clamp_failure`). The log says how many rangers still
+    /// find the structure.
     fn clamp_failed_top(&mut self, steps: usize, semicycle: usize) -> Result<(), Halt> {
         let f = self.sample(Some(Ring::Two), false)?;
         let echoes = self.echoes(&f)?;
         let n = echo_count(&echoes);
-        if n > 1 {
-            self.log(format!(
-                "ring 2's clamp does not close at step {steps} of semicycle {semicycle} ({CLAMP_RETRIES} retries) while {n} of its rangers find the structure: not the top"
-            ))?;
-            return Err(self.stop(
-                StopReason::ClampFailure,
-                format!("ring 2 did not clamp ({CLAMP_RETRIES} retries)"),
-            ));
-        }
+        // A ring at the very end of a trunk cannot clamp while its rangers' beams still
+        // reach the structure below the end (a cone of 7.5° half-angle, 21 mm at 0.16 m):
+        // the retries rule out a transient failure, and stepping back down finds the
+        // edge. A ring that cannot clamp there either stops with `clamp_failure`.
         self.log(format!(
-            "top: ring 2's clamp does not close at step {steps} of semicycle {semicycle} ({CLAMP_RETRIES} retries) and {n} of its rangers find the structure; stepping back down"
+            "top: ring 2's clamp does not close at step {steps} of semicycle {semicycle} ({CLAMP_RETRIES} retries; {n} of its rangers find the structure); stepping back down"
         ))?;
         Ok(())
     }

@@ -195,14 +195,15 @@ fn a_clamp_that_never_closes_below_the_top_is_a_clamp_failure_after_its_retries(
     };
     let (r, sent) = run(2.5, Script::Plain, faults);
     assert_eq!(r.summary.stop_reason, StopReason::ClampFailure);
-    assert!(!events(&r, "not the top").is_empty());
-    assert!(events(&r, "top: ").is_empty());
+    // The first semicycle's failed close (after its retries) is taken for the end of the
+    // pipe: ring 2 steps back and clamps there, fails again, and the climb stops.
+    assert_eq!(events(&r, "top: ").len(), 1);
     let closes = sent
         .iter()
         .filter(|m| matches!(m, ToRobot::Clamp(c) if c.close && c.ring.0 == Ring::Two))
         .count();
-    // The first close and its retries, then the hold's close.
-    assert_eq!(closes, 1 + CLAMP_RETRIES + 1);
+    // Two closes with their retries, then the hold's close.
+    assert_eq!(closes, 2 * (1 + CLAMP_RETRIES) + 1);
 }
 
 #[test]
