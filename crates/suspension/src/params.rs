@@ -7,7 +7,7 @@
 //! and the scenario reader, the command line, the MJCF export and Python reach them
 //! through [`crate::config::Scenario::validate`], so a value means the same on every
 //! front. An entry of an array (`car.inertia[1]`, `cables[3].anchor[2]`) is checked by
-//! its array's entry under its own name ([`Param::check_as`]). Relations between values
+//! its array's entry under its own name ([`Param::check_as`](stewart_kinematics::param::Param::check_as)). Relations between values
 //! (a rigid body's moments, the leg bodies on their legs, the sensors' rates against the
 //! servo's, the run's size) are checked beside them, by the same methods.
 //!
