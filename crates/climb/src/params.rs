@@ -14,17 +14,8 @@
 //! assert!(params::ALL.iter().all(|p| p.min < p.max));
 //! ```
 
-use stewart_kinematics::param::Param;
-
-macro_rules! declare {
-    ($( $(#[$doc:meta])* $name:ident = $kind:ident($field:literal, $unit:literal, $lo:expr, $hi:expr, $why:literal); )*) => {
-        $( $(#[$doc])* pub const $name: Param = Param::$kind($field, $unit, $lo, $hi, $why); )*
-        /// Every declared parameter of the climbing robot, its climb and its structures.
-        pub const ALL: &[Param] = &[$($name),*];
-    };
-}
-
-declare! {
+stewart_kinematics::declare_params! {
+    "Every declared parameter of the climbing robot, its climb and its structures.";
     /// `ring.inner_radius`: the ring's opening.
     RING_INNER_RADIUS = above("ring.inner_radius", "m", 0.0, 2.0,
         "an opening up to 4 m across: the trunks, pipes and poles a climbing ring is built for");

@@ -149,6 +149,29 @@ impl Param {
     }
 }
 
+/// Declares parameters: one `pub const` [`Param`] per entry and `ALL`, the list of them
+/// in order (documented by the first literal), as the crates' tables do.
+///
+/// ```
+/// mod table {
+///     stewart_kinematics::declare_params! {
+///         "Every parameter of this table.";
+///         /// A noise level.
+///         NOISE = closed("sensors.noise_sigma", "m", 0.0, 0.1, "ultrasonic rangers");
+///     }
+/// }
+/// assert_eq!(table::ALL, &[table::NOISE]);
+/// assert!(table::NOISE.check(0.2).is_err());
+/// ```
+#[macro_export]
+macro_rules! declare_params {
+    ($all:literal; $( $(#[$doc:meta])* $name:ident = $kind:ident($field:literal, $unit:literal, $lo:expr, $hi:expr, $why:literal); )*) => {
+        $( $(#[$doc])* pub const $name: $crate::param::Param = $crate::param::Param::$kind($field, $unit, $lo, $hi, $why); )*
+        #[doc = $all]
+        pub const ALL: &[$crate::param::Param] = &[$($name),*];
+    };
+}
+
 /// The declared parameters of a geometry file's `[actuators]` and of the options that
 /// stand for them (`--leg-radius`, `--max-joint-angle`).
 pub mod geometry {

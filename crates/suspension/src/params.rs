@@ -28,8 +28,6 @@
 //! assert!(params::ALL.iter().all(|p| p.min < p.max));
 //! ```
 
-use stewart_kinematics::param::Param;
-
 // The bounds several entries share: wide enough for any real installation, narrow enough
 // that no product or square of the scenario's values overflows.
 
@@ -58,15 +56,8 @@ const DURATION_MAX: f64 = 1e6;
 /// Highest wind frequency a run can synthesize: 4 samples per period over a second.
 const WIND_FREQUENCY_MAX: f64 = crate::sim::MAX_WIND_SAMPLES / 4.0;
 
-macro_rules! declare {
-    ($( $(#[$doc:meta])* $name:ident = $kind:ident($field:literal, $unit:literal, $lo:expr, $hi:expr, $why:literal); )*) => {
-        $( $(#[$doc])* pub const $name: Param = Param::$kind($field, $unit, $lo, $hi, $why); )*
-        /// Every declared parameter of the suspension scenario and of its run options.
-        pub const ALL: &[Param] = &[$($name),*];
-    };
-}
-
-declare! {
+stewart_kinematics::declare_params! {
+    "Every declared parameter of the suspension scenario and of its run options.";
     /// `environment.gravity` (acts along −z).
     ENV_GRAVITY = above("environment.gravity", "m/s²", 0.0, 100.0,
         "ten times the Earth's; the car must hang, so gravity must pull");
@@ -74,7 +65,7 @@ declare! {
     ENV_AIR_DENSITY = closed("environment.air_density", "kg/m³", 0.0, 100.0,
         "0 is vacuum (no drag); sea-level air is 1.2");
     /// `environment.cable_damping_ratio`: the lowest suspension mode's damping ratio,
-    /// below 1 (the largest double under 1: [`Param`] has no open upper edge).
+    /// below 1 (the largest double under 1: [`Param`](stewart_kinematics::param::Param) has no open upper edge).
     ENV_CABLE_DAMPING_RATIO = closed("environment.cable_damping_ratio", "", 0.0, 1.0f64.next_down(),
         "below critical damping (1): the lowest mode still oscillates");
     /// `car.mass`.
@@ -288,6 +279,7 @@ mod tests {
     use super::*;
     use crate::config::Scenario;
     use std::collections::HashSet;
+    use stewart_kinematics::param::Param;
     use stewart_kinematics::{Geometry, HexRings, LegLimits};
 
     /// The entries that are pure numbers (ratios, coefficients).
